@@ -1,6 +1,7 @@
 """`wheelbrake actuator ...`: bench commands for one actuator unit.
 
-Each subcommand module registers itself here through :func:`add_actuator_commands`; a command
+The plant commands (`wheelbrake/commands.py`) and the control commands
+(`wheelbrake/control_commands.py`) register themselves through :func:`add_actuator_commands`; a command
 handler takes the parsed arguments and returns the process exit status. Bad input raises
 :class:`wheelbrake.parameters.ParameterError` or :class:`UsageError`, which the top-level
 entry point turns into a message on stderr and exit status 2.
@@ -64,7 +65,9 @@ def print_table(payload: dict[str, Any]) -> None:
 
 def add_actuator_commands(subparsers: argparse._SubParsersAction) -> None:
     """Register `actuator` and its subcommands on the top-level parser."""
-    from wheelbrake import commands
+    from wheelbrake import commands, control_commands
 
     actuator = subparsers.add_parser("actuator", help="bench commands for one actuator unit")
-    commands.register(actuator.add_subparsers(dest="actuator_command", required=True))
+    actuator_commands = actuator.add_subparsers(dest="actuator_command", required=True)
+    commands.register(actuator_commands)
+    control_commands.register(actuator_commands)

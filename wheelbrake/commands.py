@@ -16,7 +16,7 @@ from wheelbrake.openloop import CALIPERS, MODELS, PROFILES, open_loop, static_eq
 from wheelbrake.parameters import UNIT_SUFFIXES
 
 #: Modules whose FIGURES dict (name -> function writing into a folder) the figures command runs.
-FIGURE_MODULES = ("wheelbrake.figures_plant",)
+FIGURE_MODULES = ("wheelbrake.figures_plant", "wheelbrake.figures_control")
 
 PA_PER_BAR = UNIT_SUFFIXES["bar"][1]  # Pa/bar
 

@@ -1,0 +1,428 @@
+"""The actuator bank: N corners of one actuator kind behind one interface, and its factory.
+
+Interface (docs/architecture.md, "The actuator interface")::
+
+    bank.n_corners                       int
+    bank.step(setpoint_pa (N,), dt) -> pressure_pa (N,)   a view; do not keep it
+    bank.pressure_pa                     (N,) caliper pressure, Pa
+    bank.fault                           (N,) bool, latched fault flag (wheelbrake.faults)
+    bank.signals() -> dict[str, (N,)]    the same arrays each call; only states the kind has
+    bank.reset()
+
+Kinds: ``ideal`` (wheelbrake.ideal), ``lag`` (wheelbrake.lag), ``eccentric`` and
+``ball-screw`` (the electro-hydraulic plant of wheelbrake.plant under a pressure controller:
+:class:`ControlledBank`), ``valve`` (a conventional ABS modulator, wheelbrake.valve_modulator).
+
+Electro-hydraulic corners below the controller's ``release_pressure`` are *released*: the
+pre-load spring would push the piston up to about 45 bar with no current, so a computed-current
+speed loop (:class:`wheelbrake.controller_params.ReleaseParams`) holds the rest position
+(motor angle 0). At rest that is the current balancing the spring through the mechanism,
+about -2.9 A for the report's design; the pressure controller restarts from that current
+(bumpless) when the setpoint rises again.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any, Callable, Literal, Protocol, Sequence, TypeVar
+
+import numpy as np
+
+from wheelbrake.faults import (DEFAULT_MONITOR_FILE, FaultMonitor, FaultSchedule, FaultSpec, MonitorParams,
+                               PressureSensor, load_monitor_params)
+from wheelbrake.parameters import load
+from wheelbrake.paths import ACTUATORS_DIR, model_file
+
+T = TypeVar("T")
+
+ACTUATOR_KINDS: tuple[str, ...] = ("ideal", "lag", "eccentric", "ball-screw", "valve")
+DEFAULT_SAMPLE_TIME_S = 5e-3  # s; the report's controller rate (dSPACE), report Sec. 5.2.2
+
+
+class ActuatorBank(Protocol):
+    """What every actuator kind offers (see the module docstring)."""
+
+    n_corners: int
+    pressure_pa: np.ndarray
+
+    @property
+    def fault(self) -> np.ndarray: ...
+
+    def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray: ...
+
+    def signals(self) -> dict[str, np.ndarray]: ...
+
+    def reset(self) -> None: ...
+
+
+class StepClock:
+    """Counts steps of one fixed ``dt`` (bound by the first step; another ``dt`` later is a
+    ValueError). ``start_s`` is the time at the start of the current step, ``steps * dt``."""
+
+    def __init__(self) -> None:
+        self.dt: float | None = None
+        self.steps = 0
+        self.start_s = 0.0
+
+    def tick(self, dt: float) -> bool:
+        """Start a step of ``dt`` s; True on the first step (the caller binds ``dt``)."""
+        first = self.dt is None
+        if first:
+            if not dt > 0.0:
+                raise ValueError(f"dt must be > 0, got {dt!r}")
+            self.dt = dt
+        elif dt != self.dt:
+            raise ValueError(f"dt = {dt!r} s differs from the step this bank was bound to "
+                             f"({self.dt!r} s); build a new bank for another step")
+        self.start_s = self.steps * dt
+        self.steps += 1
+        return first
+
+    def reset(self) -> None:
+        """Back to time 0; the bound ``dt`` stays."""
+        self.steps = 0
+        self.start_s = 0.0
+
+
+ParamsArg = str | Path | Any | Sequence[str | Path | Any]
+
+
+def per_corner(
+    params: ParamsArg, n_corners: int, loader: Callable[[Path], T], *, folder: Path = ACTUATORS_DIR
+) -> list[T]:
+    """Expand ``params`` (one file/parameter set, or a list of 1 or ``n_corners`` of them) to one
+    loaded parameter set per corner. File names resolve in ``folder``; already loaded parameter
+    objects pass through."""
+    if not isinstance(n_corners, int) or n_corners < 1:
+        raise ValueError(f"n_corners must be an integer >= 1, got {n_corners!r}")
+    items = list(params) if isinstance(params, (list, tuple)) else [params]
+    if len(items) not in (1, n_corners):
+        raise ValueError(f"params must name 1 or n_corners = {n_corners} parameter sets, got {len(items)}")
+    loaded = [loader(model_file(p, folder)) if isinstance(p, (str, Path)) else p for p in items]
+    return loaded * n_corners if len(loaded) == 1 else loaded
+
+
+def build_actuator(
+    kind: str,
+    *,
+    params: ParamsArg,
+    n_corners: int,
+    controller: str | None = None,
+    controller_params: str | Path | None = None,
+    sample_time_s: float = DEFAULT_SAMPLE_TIME_S,
+    faults: Sequence[FaultSpec] = (),
+    limits: Literal["ideal", "realistic"] = "ideal",
+    monitor_params: str | Path = DEFAULT_MONITOR_FILE,
+) -> ActuatorBank:
+    """Build a bank of ``n_corners`` actuators of ``kind``.
+
+    ``params``: parameter file(s) of the kind (bare names resolve in models/actuators), one for
+    all corners or one per corner. ``controller`` (``pid``, ``gs-pid``, ``smc``) and
+    ``controller_params`` apply to the ``eccentric`` and ``ball-screw`` kinds, which run the
+    controller every ``sample_time_s`` (a whole multiple of the step ``dt``). ``limits``:
+    ``ideal`` drives the motor from an ideal current source (the report's assumption),
+    ``realistic`` adds the supply voltage, back-EMF and current limit of the parameter file.
+    """
+    if kind not in ACTUATOR_KINDS:
+        raise ValueError(f"kind must be one of {', '.join(ACTUATOR_KINDS)}, got {kind!r}")
+    if limits not in ("ideal", "realistic"):
+        raise ValueError(f"limits must be 'ideal' or 'realistic', got {limits!r}")
+    if not sample_time_s > 0.0:
+        raise ValueError(f"sample_time_s must be > 0, got {sample_time_s!r}")
+    monitor = load_monitor_params(monitor_params)
+    if kind in ("ideal", "lag", "valve") and controller is not None:
+        raise ValueError(f"kind {kind!r} has its own control law; controller must be None, got {controller!r}")
+    if kind == "ideal":
+        from wheelbrake.ideal import IdealBank, IdealParams
+
+        sets = per_corner(params, n_corners, lambda p: load(IdealParams, p))
+        return IdealBank(sets, monitor=monitor, faults=faults)
+    if kind == "lag":
+        from wheelbrake.lag import LagBank, LagParams
+
+        sets = per_corner(params, n_corners, lambda p: load(LagParams, p))
+        return LagBank(sets, monitor=monitor, faults=faults)
+    if kind == "valve":
+        from wheelbrake.valve_modulator import ValveModulatorBank, load_valve_params
+
+        sets = per_corner(params, n_corners, load_valve_params)
+        return ValveModulatorBank(sets, monitor=monitor, faults=faults)
+    return build_controlled(kind, params=params, n_corners=n_corners, controller=controller,
+                            controller_params=controller_params, sample_time_s=sample_time_s,
+                            faults=faults, limits=limits, monitor=monitor)
+
+
+def with_limits(params: Any, limits: str) -> Any:
+    """``params`` (ActuatorParams) with its electrical mode set for ``limits``: ``ideal`` ->
+    ideal current source, ``realistic`` -> current, supply and back-EMF limited."""
+    import dataclasses
+
+    mode = "ideal-current" if limits == "ideal" else "limited"
+    if params.electrical.mode == mode:
+        return params
+    return dataclasses.replace(params, electrical=dataclasses.replace(params.electrical, mode=mode))
+
+
+def build_controlled(
+    kind: str,
+    *,
+    params: ParamsArg,
+    n_corners: int,
+    controller: str | None,
+    controller_params: str | Path | Any | None = None,
+    sample_time_s: float = DEFAULT_SAMPLE_TIME_S,
+    faults: Sequence[FaultSpec] = (),
+    limits: str = "ideal",
+    monitor: MonitorParams | None = None,
+    model: ParamsArg | None = None,
+) -> "ControlledBank":
+    """An electro-hydraulic :class:`ControlledBank` (see :func:`build_actuator`). ``model``: the
+    nominal parameter set(s) the controller and release law invert (default: the plant's own)."""
+    from wheelbrake.actuator_params import load_actuator_params
+    from wheelbrake.controller_params import default_controller_file, load_controller_params
+
+    if controller is None:
+        raise ValueError(f"kind {kind!r} needs a controller: pid, gs-pid or smc")
+    sets = [with_limits(p, limits) for p in per_corner(params, n_corners, load_actuator_params)]
+    mech_kind = "ball-screw" if kind == "ball-screw" else "eccentric"
+    for k, p in enumerate(sets):
+        if p.mechanism.kind != mech_kind:
+            raise ValueError(f"kind {kind!r} needs a {mech_kind} parameter file; corner {k} "
+                             f"({p.name}) has mechanism.kind = {p.mechanism.kind!r}")
+    if controller_params is None:
+        controller_params = default_controller_file(controller)
+    if isinstance(controller_params, (str, Path)):
+        controller_params = load_controller_params(controller_params, kind=controller)
+    elif controller_params.kind != controller:
+        raise ValueError(f"controller_params are for {controller_params.kind!r}, not {controller!r}")
+    nominal = sets if model is None else [with_limits(p, limits) for p in
+                                          per_corner(model, n_corners, load_actuator_params)]
+    return ControlledBank(sets, controller_params, sample_time_s=sample_time_s, faults=faults,
+                          monitor=monitor if monitor is not None else load_monitor_params(),
+                          model=nominal)
+
+
+class ControlledBank:
+    """N electro-hydraulic corners (wheelbrake.plant.PlantBank) under a pressure controller.
+
+    The controller runs every ``sample_time_s`` (a whole multiple of the step ``dt``, else
+    ValueError) on the sampled pressure reading; its current command is held (zero-order
+    hold) while the plant advances every step. PID and gain-scheduled PID act on the setpoint
+    itself or on the reference filter's output (wheelbrake.reference_filter), as the
+    controller file's ``reference`` says; the SMC always on the filter, which supplies P_d and
+    its derivatives. At reset the corner rests at the start angle held by the release law, and
+    the controller starts from that current (bumpless).
+
+    Faults: ``motor-dead`` -> zero current; ``stuck`` -> motor angle, push rod and pressure
+    frozen; ``sensor-bias`` -> the controller regulates the biased reading (the true pressure is
+    off by -bias; the plausibility monitor catches it); ``sensor-loss`` -> the reading freezes
+    and the corner holds its last current.
+    """
+
+    def __init__(self, params: Sequence[Any], controller_params: Any, *, sample_time_s: float,
+                 monitor: MonitorParams, faults: Sequence[FaultSpec] = (),
+                 model: Sequence[Any] | None = None) -> None:
+        from wheelbrake.controller_params import GainScheduleParams, PIDParams, load_release_params
+        from wheelbrake.gain_scheduled import GainScheduledPID
+        from wheelbrake.hydraulics import compliance_curve
+        from wheelbrake.pid import DiscretePID
+        from wheelbrake.plant import PlantBank
+        from wheelbrake.reference_filter import ReferenceFilter, load_filter_params
+        from wheelbrake.sliding_mode import SlidingModeController
+
+        if not sample_time_s > 0.0:
+            raise ValueError(f"sample_time_s must be > 0, got {sample_time_s!r}")
+        self.plant = PlantBank(list(params), n_corners=len(params))
+        n = self.n_corners = self.plant.n_corners
+        self.model = PlantBank(list(model) if model is not None else list(params), n_corners=n)
+        self.controller_params = controller_params
+        self.sample_time_s = sample_time_s
+        limit = np.array([controller_params.current_limit if p.electrical.mode == "ideal-current"
+                          else min(controller_params.current_limit, p.electrical.current_limit)
+                          for p in self.plant.params])
+        self.current_limit_a = limit
+        cp = controller_params
+        if isinstance(cp, PIDParams):
+            self.controller: Any = DiscretePID(
+                n_corners=n, sample_time_s=sample_time_s, kp=cp.kp, ki=cp.ki, kd=cp.kd,
+                filter_coefficient=cp.filter_coefficient, current_limit=limit,
+                anti_windup=cp.anti_windup, tracking_time_s=cp.tracking_time)
+        elif isinstance(cp, GainScheduleParams):
+            self.controller = GainScheduledPID(cp, n_corners=n, sample_time_s=sample_time_s,
+                                               current_limit=limit)
+        else:
+            self.controller = SlidingModeController(cp, model=list(self.model.params), n_corners=n,
+                                                    sample_time_s=sample_time_s, current_limit=limit)
+        self._scheduled = isinstance(self.controller, GainScheduledPID)
+        self._uses_derivatives = isinstance(self.controller, SlidingModeController)
+        self._uses_filter = self._uses_derivatives or cp.reference == "filter"
+        self.release = load_release_params()
+        self.reference = ReferenceFilter(load_filter_params(), n, sample_time_s)
+        self.schedule = FaultSchedule(faults, n)
+        self.sensor = PressureSensor(self.schedule)
+        self.monitor = FaultMonitor(monitor, self.schedule)
+        self.clock = StepClock()
+        self.setpoint_pa = np.zeros(n)
+        self.target_pa = np.zeros(n)
+        self.command_a = np.zeros(n)
+        self.released = np.zeros(n, dtype=bool)
+        self.implied_pressure_pa = np.zeros(n)
+        self._release_a = np.zeros(n)
+        self._omega_dot = np.zeros(n)
+        self._zeros = np.zeros(n)
+        curves = [compliance_curve(p, caliper="quasi-static") for p in self.model.params]
+        self._curves = curves
+        self._area = np.array([p.derived.area_act for p in self.model.params])
+        self._x_offset = np.array([p.piston.initial_displacement - p.derived.gap_offset
+                                   for p in self.model.params])
+        self._frozen = {name: np.zeros(n) for name in
+                        ("motor_angle_rad", "eccentric_angle_rad", "x_act_m", "pressure_pa")}
+        self._any_stuck = False
+        self._was_stuck = np.zeros(n, dtype=bool)
+        self.pressure_pa = self.plant.pressure_pa
+        plant_signals = self.plant.signals()
+        names = ["current_a", "motor_speed_rad_s", "motor_angle_rad", "x_act_m"]
+        if all(p.mechanism.kind == "eccentric" for p in self.plant.params):
+            names.append("eccentric_angle_rad")
+        self._signals = {"setpoint_pa": self.setpoint_pa, "pressure_pa": self.plant.pressure_pa,
+                         "measured_pressure_pa": self.sensor.reading_pa, "current_cmd_a": self.command_a,
+                         **{k: plant_signals[k] for k in names}}
+        if self._uses_filter:
+            self._signals["reference_pa"] = self.reference.pressure_pa
+        self.reset()
+
+    @property
+    def fault(self) -> np.ndarray:
+        """(N,) bool: the latched fault flag per corner."""
+        return self.monitor.fault
+
+    def signals(self) -> dict[str, np.ndarray]:
+        """(N,) arrays, the same each call: setpoint_pa, pressure_pa, measured_pressure_pa,
+        current_cmd_a, current_a, motor_speed_rad_s, motor_angle_rad, x_act_m (and
+        eccentric_angle_rad for the eccentric, reference_pa for the SMC)."""
+        return self._signals
+
+    def reset(self) -> None:
+        """Back to rest at the start angle, time 0, no fault active, controller cleared."""
+        self.plant.reset()
+        self.controller.reset()
+        self.reference.reset()
+        self.schedule.reset()
+        self.sensor.reset()
+        self.monitor.reset()
+        self.clock.reset()
+        for a in (self.setpoint_pa, self.target_pa, self.command_a):
+            a[:] = 0.0
+        self._any_stuck = False
+        self._was_stuck[:] = False
+        reading = self.sensor.sample(self.plant.pressure_pa)
+        self.released[:] = True
+        np.copyto(self.command_a, self._release_current(reading))
+        self.controller.preset(self.command_a, self.released)
+
+    def _bind_step(self, dt: float) -> None:
+        ratio = self.sample_time_s / dt
+        steps = round(ratio)
+        if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
+            raise ValueError(f"controller sample time {self.sample_time_s!r} s is not a whole multiple "
+                             f"of the step dt = {dt!r} s")
+        self._steps_per_sample = steps
+
+    def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
+        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
+        if self.clock.dt is None or self.clock.steps % self._steps_per_sample == 0:
+            np.copyto(self.setpoint_pa, setpoint_pa)
+            if self.clock.dt is None:
+                self._bind_step(dt)
+            self.reference.update(self.setpoint_pa)
+            r = self.reference
+            return self._advance(self.setpoint_pa, r.pressure_pa, r.rate_pa_s, r.acceleration_pa_s2, dt)
+        np.copyto(self.setpoint_pa, setpoint_pa)
+        return self._advance(None, None, None, None, dt)
+
+    def step_reference(self, target_pa: np.ndarray, pd: np.ndarray, pd_dot: np.ndarray,
+                       pd_ddot: np.ndarray, dt: float) -> np.ndarray:
+        """As :meth:`step` with the reference given instead of filtered: the setpoint
+        ``target_pa`` (PID, release decision) and P_d, dP_d/dt, d2P_d/dt2 (SMC), all (N,)."""
+        if self.clock.dt is None:
+            self._bind_step(dt)
+        np.copyto(self.setpoint_pa, target_pa)
+        return self._advance(target_pa, pd, pd_dot, pd_ddot, dt)
+
+    def _advance(self, target: Any, pd: Any, pd_dot: Any, pd_ddot: Any, dt: float) -> np.ndarray:
+        clock, s = self.clock, self.schedule
+        due = self.clock.steps % getattr(self, "_steps_per_sample", 1) == 0
+        clock.tick(dt)
+        if s.advance(clock.start_s):
+            self._any_stuck = bool(s.stuck.any())
+            self.command_a *= s.drive_ok
+            if self._any_stuck:
+                newly = s.stuck & ~self._was_stuck
+                for name, frozen in self._frozen.items():
+                    np.copyto(frozen, self.plant.signals()[name], where=newly)
+                np.copyto(self._was_stuck, s.stuck)
+        if due and target is not None:
+            self._control(target, pd, pd_dot, pd_ddot)
+        self.plant.step(self.command_a, dt)
+        if self._any_stuck:
+            self._freeze()
+        return self.plant.pressure_pa
+
+    def _control(self, target: np.ndarray, pd: np.ndarray, pd_dot: np.ndarray, pd_ddot: np.ndarray) -> None:
+        """One controller sample: reading -> current command (held until the next sample)."""
+        s, plant, ts = self.schedule, self.plant, self.sample_time_s
+        reading = self.sensor.sample(plant.pressure_pa)
+        np.clip(target, 0.0, self.reference.params.max_pressure, out=self.target_pa)
+        previous = self._release_a
+        np.copyto(previous, self.command_a)
+        if self._uses_derivatives:
+            wanted = self.controller.update(pd, pd_dot, pd_ddot, reading, plant.eccentric_angle_rad,
+                                            plant.motor_speed_rad_s)
+        elif self._uses_filter:
+            wanted = self.controller.update(pd, reading) if not self._scheduled else \
+                self.controller.update(pd, reading, schedule_pa=self.target_pa)
+        else:
+            wanted = self.controller.update(self.target_pa, reading)
+        np.copyto(self.command_a, wanted)
+        np.less_equal(self.target_pa, self.controller_params.release_pressure, out=self.released)
+        if self.released.any():
+            release = self._release_current(reading)
+            np.copyto(self.command_a, release, where=self.released)
+            self.controller.preset(release, self.released)
+        np.copyto(self.command_a, previous, where=s.sensor_lost)
+        self.command_a *= s.drive_ok
+        self._implied_pressure()
+        self.monitor.update(self.target_pa, reading, ts, implied_pressure_pa=self.implied_pressure_pa)
+
+    def _release_current(self, reading: np.ndarray) -> np.ndarray:
+        """Current of the release law (N,) A (see :class:`ReleaseParams`)."""
+        from wheelbrake.plant import motor_current_for
+
+        r, plant = self.release, self.plant
+        w = self._omega_dot
+        np.multiply(plant.motor_angle_rad, -r.position_gain, out=w)
+        np.clip(w, -r.max_speed, r.max_speed, out=w)
+        w -= plant.motor_speed_rad_s
+        w *= r.speed_gain
+        current = motor_current_for(self.model, theta=plant.eccentric_angle_rad,
+                                    omega=plant.motor_speed_rad_s, omega_dot=w, pressure=reading)
+        return np.clip(current, -self.current_limit_a, self.current_limit_a, out=current)
+
+    def _implied_pressure(self) -> None:
+        """Pressure the push-rod position implies through the nominal model (N,) Pa."""
+        from wheelbrake.hydraulics import pressure_from_volume
+
+        x = self.plant.x_act_m
+        for c, curve in enumerate(self._curves):
+            x_eff = x[c] + self._x_offset[c]
+            volume = self._area[c] * x_eff if x_eff > 0.0 else 0.0
+            self.implied_pressure_pa[c] = pressure_from_volume(
+                volume, curve.volume, curve.pressure, len(curve.volume), curve.last_compliance)
+
+    def _freeze(self) -> None:
+        """Stuck corners keep the position and pressure they had at onset."""
+        s, sig = self.schedule, self.plant.signals()
+        for name, frozen in self._frozen.items():
+            np.copyto(sig[name], frozen, where=s.stuck)
+        np.copyto(sig["motor_speed_rad_s"], 0.0, where=s.stuck)
+        np.copyto(self.plant.stuck, True, where=s.stuck)

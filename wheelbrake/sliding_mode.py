@@ -1,0 +1,127 @@
+"""Sliding-mode pressure controller (report Sec. 6.2, App. C) with a boundary layer (eq. 6.20).
+
+With e = P_d - P, the sliding surface and the reaching law are
+
+    s = e + lambda1 int(e) + lambda2 e_dot,        s_dot = -k s - eta sat(s / phi)
+
+which fix the pressure acceleration the plant must produce:
+
+    P_ddot = P_d_ddot + [(k + lambda1) e + k lambda1 int(e) + (k lambda2 + 1) e_dot + eta sat(s/phi)] / lambda2
+
+The plant is inverted for the motor current through its nominal model: P_dot and P_ddot map to
+the push rod by the quasi-static caliper, P = A_act x_eff / C, so x_ddot = P_ddot C / A_act, then
+omega_dot = (x_ddot - x'' (n omega)^2) / (n x') and i from the motor equation
+(:func:`wheelbrake.plant.motor_current_for`). P_dot is not measured: it is the model's
+A_act x' n omega / C (0 in the pad-gap dead zone). phi = 0 gives sign(s) (chattering).
+Inputs: P_d and two derivatives, measured P, gearbox angle theta and motor speed omega.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+from numba import njit
+
+from wheelbrake import hydraulics, mechanism
+from wheelbrake.actuator_params import ActuatorParams
+from wheelbrake.controller_params import SMCParams
+from wheelbrake.plant import (COL_AREA_ACT, COL_CRANK_RADIUS, COL_GAP_OFFSET, COL_INITIAL_DISPLACEMENT,
+                              COL_KIND, COL_LEAD_PER_RAD, COL_RATIO, COL_ROD_LENGTH, COL_START_ANGLE,
+                              PlantBank, motor_current_for)
+
+
+def model_compliance(params: ActuatorParams) -> float:
+    """Quasi-static compliance C (m^3/Pa) the controller's model uses: pads, fluid and the linear
+    extra compliance (a P-V curve is represented by its final slope)."""
+    return hydraulics.compliance_curve(params, caliper="quasi-static").last_compliance
+
+
+@njit(cache=True)
+def _surface_kernel(coef, compliance, theta, omega, pd, pd_dot, pd_ddot, measured, integral,
+                    k, lambda1, lambda2, eta, phi, surface, pressure_rate, omega_dot):
+    """Per corner: s, the model P_dot and the motor acceleration omega_dot that gives the
+    reaching law's P_ddot. Arrays (N,); writes surface, pressure_rate, omega_dot."""
+    for c in range(coef.shape[0]):
+        co = coef[c]
+        n = co[COL_RATIO]
+        x, jac, curv = mechanism.kinematics(theta[c], int(co[COL_KIND]), co[COL_START_ANGLE],
+                                            co[COL_CRANK_RADIUS], co[COL_ROD_LENGTH], co[COL_LEAD_PER_RAD])
+        stiffness = co[COL_AREA_ACT] / compliance[c]  # dP/dx, Pa/m
+        in_gap = x + co[COL_INITIAL_DISPLACEMENT] - co[COL_GAP_OFFSET] <= 0.0
+        p_dot = 0.0 if in_gap else stiffness * jac * n * omega[c]
+        e = pd[c] - measured[c]
+        e_dot = pd_dot[c] - p_dot
+        s = e + lambda1 * integral[c] + lambda2 * e_dot
+        if phi > 0.0:
+            sat = s / phi
+            sat = 1.0 if sat > 1.0 else (-1.0 if sat < -1.0 else sat)
+        else:
+            sat = 1.0 if s > 0.0 else (-1.0 if s < 0.0 else 0.0)
+        p_ddot = pd_ddot[c] + ((k + lambda1) * e + k * lambda1 * integral[c]
+                               + (k * lambda2 + 1.0) * e_dot + eta * sat) / lambda2
+        x_ddot = p_ddot / stiffness
+        nw = n * omega[c]
+        omega_dot[c] = (x_ddot - curv * nw * nw) / (n * jac)
+        surface[c] = s
+        pressure_rate[c] = p_dot
+
+
+class SlidingModeController:
+    """N sliding-mode controllers at sample time ``sample_time_s`` (s).
+
+    ``model``: the nominal parameter set(s) the controller inverts (one or N). State:
+    ``integral_pa_s`` (int e dt), ``surface_pa`` (s), ``pressure_rate_pa_s`` (model P_dot),
+    ``current_a`` (N,). The integral uses forward Euler and is frozen while the output saturates
+    with the error pushing further out (clamping anti-windup).
+    """
+
+    def __init__(self, params: SMCParams, *, model: ActuatorParams | Sequence[ActuatorParams],
+                 n_corners: int, sample_time_s: float, current_limit: float | np.ndarray) -> None:
+        self.params = params
+        self.model = PlantBank(model, n_corners=n_corners)
+        n = self.n_corners = self.model.n_corners
+        self.sample_time_s = sample_time_s
+        self.compliance = np.array([model_compliance(p) for p in self.model.params])
+        self.current_limit_a = np.broadcast_to(np.asarray(current_limit, float), (n,)).copy()
+        self.integral_pa_s = np.zeros(n)
+        self.surface_pa = np.zeros(n)
+        self.pressure_rate_pa_s = np.zeros(n)
+        self.omega_dot = np.zeros(n)
+        self.current_a = np.zeros(n)
+        self._e = np.zeros(n)
+        self._free = np.zeros(n, dtype=bool)
+        self._mask = np.zeros(n, dtype=bool)
+
+    def reset(self) -> None:
+        for a in (self.integral_pa_s, self.surface_pa, self.pressure_rate_pa_s, self.current_a):
+            a[:] = 0.0
+
+    def preset(self, current_a: np.ndarray, where: np.ndarray) -> None:
+        """Start afresh on the corners ``where``: the error integral is cleared."""
+        np.copyto(self.integral_pa_s, 0.0, where=where)
+        np.copyto(self.current_a, current_a, where=where)
+
+    def update(self, pd: np.ndarray, pd_dot: np.ndarray, pd_ddot: np.ndarray, measured_pa: np.ndarray,
+               theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
+        """One sample -> motor current command (N,) A. P_d (Pa), P_d_dot (Pa/s), P_d_ddot (Pa/s^2),
+        measured P (Pa), gearbox angle theta (rad), motor speed omega (rad/s), all (N,)."""
+        p = self.params
+        _surface_kernel(self.model.coef, self.compliance, theta, omega, pd, pd_dot, pd_ddot, measured_pa,
+                        self.integral_pa_s, p.k, p.lambda1, p.lambda2, p.eta, p.boundary_layer,
+                        self.surface_pa, self.pressure_rate_pa_s, self.omega_dot)
+        wanted = motor_current_for(self.model, theta=theta, omega=omega, omega_dot=self.omega_dot,
+                                   pressure=measured_pa)
+        np.nan_to_num(wanted, copy=False, nan=0.0)
+        np.clip(wanted, -self.current_limit_a, self.current_limit_a, out=self.current_a)
+        # clamping anti-windup on int(e)
+        e = self._e
+        np.subtract(pd, measured_pa, out=e)
+        np.equal(wanted, self.current_a, out=self._free)
+        np.multiply(wanted, e, out=wanted)
+        np.less_equal(wanted, 0.0, out=self._mask)
+        self._free |= self._mask
+        e *= self.sample_time_s
+        e *= self._free
+        self.integral_pa_s += e
+        return self.current_a
