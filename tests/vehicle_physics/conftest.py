@@ -1,0 +1,48 @@
+"""Shared fixtures: the SUV's parameters, the named surfaces, a dry road, a tire model."""
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from vehicle.physics import VehiclePhysics
+from vehicle.road import Road, load_surfaces
+from vehicle.tire import Tire
+from vehicle.vehicle_params import load_vehicle
+
+
+@pytest.fixture(scope="session")
+def params():
+    return load_vehicle("equinox")
+
+
+@pytest.fixture(scope="session")
+def surfaces():
+    return load_surfaces()
+
+
+@pytest.fixture(scope="session")
+def dry_road(surfaces):
+    return Road.uniform("dry", surfaces=surfaces)
+
+
+@pytest.fixture(scope="session")
+def tire(params, surfaces):
+    return Tire(params.tire, surfaces.table)
+
+
+def without_losses(params):
+    """The same car with aerodynamic drag and rolling resistance switched off."""
+    return dataclasses.replace(
+        params,
+        aero=dataclasses.replace(params.aero, drag_area=0.0),
+        tire=dataclasses.replace(params.tire, rolling_resistance=0.0),
+    )
+
+
+def run(car: VehiclePhysics, steps: int, *, brake=None, drive=None, steer=0.0):
+    """Step ``car`` with constant inputs; returns nothing (read the car's state)."""
+    brake = np.zeros(4) if brake is None else np.asarray(brake, dtype=float)
+    drive = np.zeros(4) if drive is None else np.asarray(drive, dtype=float)
+    for _ in range(steps):
+        car.step(brake_torque_nm=brake, drive_torque_nm=drive, steer_wheel_angle_rad=steer)
