@@ -1,50 +1,94 @@
-"""Speed of the actuator fast path: 4 corners x 10 s on a 1 ms step (prints JSON).
+"""Speed of the actuator: 4 corners x 10 s on a 1 ms step (prints JSON).
+
+- ``plant``: the bare plant (wheelbrake.plant.PlantBank) under a current pattern;
+- ``controlled``: the controlled bank (wheelbrake.bank.ControlledBank, 5 ms controller, stroke
+  guard) per controller set, under a setpoint pattern that rises, holds and releases;
+- ``controller_update_us``: one sample of each controller alone (4 corners).
 
 Real-time factor = simulated time / wall time; per-step cost in microseconds includes the Python
-call into the numba kernel. The kernel is compiled (or loaded from cache) before timing.
+call into the numba kernels. Every kernel is compiled (or loaded from cache) before timing.
 """
 
 from __future__ import annotations
 
 import json
 import time
+import timeit
 
 import numpy as np
 
 from wheelbrake.actuator_params import load_actuator_params
+from wheelbrake.bank import build_controlled
 from wheelbrake.plant import PlantBank
 
 CORNERS = 4
 DURATION_S = 10.0
 DT_S = 1e-3
 REPEATS = 3
+CONTROLLERS = (("pid", "pid_report"), ("gs-pid", "gs_pid_tuned"), ("smc", "smc_tuned"))
+PATTERN_BAR = (100.0, 40.0)  # bar; setpoint levels of the controlled pattern (square wave, 0.5 Hz)
 
 
-def main() -> None:
-    params = load_actuator_params("report_design")
-    bank = PlantBank(params, n_corners=CORNERS)
-    steps = int(round(DURATION_S / DT_S))
-    # a current pattern that keeps all branches busy: rises, holds, releases, per corner offset
+def _pattern(amplitude: float, offset: float, steps: int) -> np.ndarray:
+    """(steps, CORNERS) square wave at 0.5 Hz, corners a quarter period apart."""
     t = np.arange(steps) * DT_S
     phase = np.arange(CORNERS) * 0.25
-    commands = 6.0 * np.sign(np.sin(2.0 * np.pi * 0.5 * (t[:, None] + phase[None, :]))) + 2.0
-    commands = np.ascontiguousarray(commands)
-    bank.step(commands[0], DT_S)  # compile / load the kernel
+    wave = np.sign(np.sin(2.0 * np.pi * 0.5 * (t[:, None] + phase[None, :])))
+    return np.ascontiguousarray(amplitude * wave + offset)
+
+
+def _best_run(bank, inputs: np.ndarray) -> float:
     best = np.inf
     for _ in range(REPEATS):
         bank.reset()
         start = time.perf_counter()
-        for k in range(steps):
-            bank.step(commands[k], DT_S)
+        for row in inputs:
+            bank.step(row, DT_S)
         best = min(best, time.perf_counter() - start)
-    print(json.dumps({
-        "corners": CORNERS,
-        "simulated_s": DURATION_S,
-        "dt_s": DT_S,
-        "wall_s": best,
-        "real_time_factor": DURATION_S / best,
-        "per_step_us": best / steps * 1e6,
-    }, indent=2))
+    return best
+
+
+def _rates(best: float, steps: int) -> dict[str, float]:
+    return {"wall_s": best, "real_time_factor": DURATION_S / best, "per_step_us": best / steps * 1e6}
+
+
+def main() -> None:
+    params = load_actuator_params("report_design")
+    steps = int(round(DURATION_S / DT_S))
+    plant = PlantBank(params, n_corners=CORNERS)
+    commands = _pattern(6.0, 2.0, steps)  # A; rises, holds, releases
+    plant.step(commands[0], DT_S)  # compile / load the kernel
+    result: dict = {"corners": CORNERS, "simulated_s": DURATION_S, "dt_s": DT_S,
+                    "plant": _rates(_best_run(plant, commands), steps), "controlled": {},
+                    "controller_update_us": {}}
+    high, low = PATTERN_BAR
+    setpoints = _pattern(0.5 * (high - low) * 1e5, 0.5 * (high + low) * 1e5, steps)
+    for controller, file in CONTROLLERS:
+        bank = build_controlled("eccentric", params="report_design", n_corners=CORNERS, controller=controller,
+                                controller_params=file)
+        for row in setpoints[:50]:  # compile, and a state mid-step for the update timing
+            bank.step(row, DT_S)
+        result["controlled"][f"{controller}:{file}"] = _rates(_best_run(bank, setpoints), steps)
+        result["controller_update_us"][f"{controller}:{file}"] = _update_time(bank)
+    print(json.dumps(result, indent=2))
+
+
+def _update_time(bank) -> float:
+    """One controller sample alone (us), at the bank's current state."""
+    c, plant, r = bank.controller, bank.plant, bank.reference
+    reading = plant.pressure_pa.copy()
+    if bank._uses_derivatives:
+        def update() -> None:
+            c.update(r.pressure_pa, r.rate_pa_s, r.acceleration_pa_s2, reading, plant.eccentric_angle_rad,
+                     plant.motor_speed_rad_s)
+    elif bank._scheduled:
+        def update() -> None:
+            c.update(r.pressure_pa, reading, schedule_pa=bank.target_pa)
+    else:
+        def update() -> None:
+            c.update(bank.target_pa, reading)
+    number = 2000
+    return min(timeit.repeat(update, number=number, repeat=5)) / number * 1e6
 
 
 if __name__ == "__main__":

@@ -19,6 +19,10 @@ speed loop (:class:`wheelbrake.controller_params.ReleaseParams`) holds the rest 
 (motor angle 0). At rest that is the current balancing the spring through the mechanism,
 about -2.9 A for the report's design; the pressure controller restarts from that current
 (bumpless) when the setpoint rises again.
+
+Eccentric corners also run under the top-dead-centre stroke guard (wheelbrake.stroke_guard): a
+corner whose stroke ends below its setpoint is held just before top dead centre, at the most
+pressure it can give, and flagged in ``stroke_exhausted`` (a signal of the bank).
 """
 
 from __future__ import annotations
@@ -217,18 +221,22 @@ class ControlledBank:
     frozen; ``sensor-bias`` -> the controller regulates the biased reading (the true pressure is
     off by -bias; the plausibility monitor catches it); ``sensor-loss`` -> the reading freezes
     and the corner holds its last current.
+
+    Eccentric corners run under the top-dead-centre stroke guard (wheelbrake.stroke_guard;
+    ``stroke_guard=False`` leaves it out, for experiments on the bare loop such as the
+    ultimate-gain search); ``stroke_exhausted`` flags the corners it holds.
     """
 
     def __init__(self, params: Sequence[Any], controller_params: Any, *, sample_time_s: float,
                  monitor: MonitorParams, faults: Sequence[FaultSpec] = (),
-                 model: Sequence[Any] | None = None) -> None:
+                 model: Sequence[Any] | None = None, stroke_guard: bool = True) -> None:
         from wheelbrake.controller_params import GainScheduleParams, PIDParams, load_release_params
         from wheelbrake.gain_scheduled import GainScheduledPID
-        from wheelbrake.hydraulics import compliance_curve
         from wheelbrake.pid import DiscretePID
         from wheelbrake.plant import PlantBank
         from wheelbrake.reference_filter import ReferenceFilter, load_filter_params
         from wheelbrake.sliding_mode import SlidingModeController
+        from wheelbrake.stroke_guard import StrokeGuard, load_stroke_guard_params
 
         if not sample_time_s > 0.0:
             raise ValueError(f"sample_time_s must be > 0, got {sample_time_s!r}")
@@ -241,6 +249,7 @@ class ControlledBank:
                           else min(controller_params.current_limit, p.electrical.current_limit)
                           for p in self.plant.params])
         self.current_limit_a = limit
+        self._lower_limit_a = -limit
         cp = controller_params
         if isinstance(cp, PIDParams):
             self.controller: Any = DiscretePID(
@@ -257,6 +266,8 @@ class ControlledBank:
         self._uses_derivatives = isinstance(self.controller, SlidingModeController)
         self._uses_filter = self._uses_derivatives or cp.reference == "filter"
         self.release = load_release_params()
+        self.guard = StrokeGuard(load_stroke_guard_params(), model=self.model.params, model_coef=self.model.coef,
+                                 sample_time_s=sample_time_s, current_limit_a=limit, enabled=stroke_guard)
         self.reference = ReferenceFilter(load_filter_params(), n, sample_time_s)
         self.schedule = FaultSchedule(faults, n)
         self.sensor = PressureSensor(self.schedule)
@@ -267,14 +278,9 @@ class ControlledBank:
         self.command_a = np.zeros(n)
         self.released = np.zeros(n, dtype=bool)
         self.implied_pressure_pa = np.zeros(n)
+        self._previous_a = np.zeros(n)
         self._release_a = np.zeros(n)
         self._omega_dot = np.zeros(n)
-        self._zeros = np.zeros(n)
-        curves = [compliance_curve(p, caliper="quasi-static") for p in self.model.params]
-        self._curves = curves
-        self._area = np.array([p.derived.area_act for p in self.model.params])
-        self._x_offset = np.array([p.piston.initial_displacement - p.derived.gap_offset
-                                   for p in self.model.params])
         self._frozen = {name: np.zeros(n) for name in
                         ("motor_angle_rad", "eccentric_angle_rad", "x_act_m", "pressure_pa")}
         self._any_stuck = False
@@ -282,11 +288,14 @@ class ControlledBank:
         self.pressure_pa = self.plant.pressure_pa
         plant_signals = self.plant.signals()
         names = ["current_a", "motor_speed_rad_s", "motor_angle_rad", "x_act_m"]
-        if all(p.mechanism.kind == "eccentric" for p in self.plant.params):
+        eccentric = all(p.mechanism.kind == "eccentric" for p in self.plant.params)
+        if eccentric:
             names.append("eccentric_angle_rad")
         self._signals = {"setpoint_pa": self.setpoint_pa, "pressure_pa": self.plant.pressure_pa,
                          "measured_pressure_pa": self.sensor.reading_pa, "current_cmd_a": self.command_a,
                          **{k: plant_signals[k] for k in names}}
+        if eccentric:
+            self._signals["stroke_exhausted"] = self.guard.exhausted
         if self._uses_filter:
             self._signals["reference_pa"] = self.reference.pressure_pa
         self.reset()
@@ -296,10 +305,17 @@ class ControlledBank:
         """(N,) bool: the latched fault flag per corner."""
         return self.monitor.fault
 
+    @property
+    def stroke_exhausted(self) -> np.ndarray:
+        """(N,) bool: the stroke guard (wheelbrake.stroke_guard) cut the corner's command at the
+        last controller sample: the eccentric is at its limit before top dead centre."""
+        return self.guard.exhausted
+
     def signals(self) -> dict[str, np.ndarray]:
         """(N,) arrays, the same each call: setpoint_pa, pressure_pa, measured_pressure_pa,
         current_cmd_a, current_a, motor_speed_rad_s, motor_angle_rad, x_act_m (and
-        eccentric_angle_rad for the eccentric, reference_pa for the SMC)."""
+        eccentric_angle_rad and the bool stroke_exhausted for the eccentric, reference_pa when
+        the controller acts on the reference filter)."""
         return self._signals
 
     def reset(self) -> None:
@@ -310,6 +326,7 @@ class ControlledBank:
         self.schedule.reset()
         self.sensor.reset()
         self.monitor.reset()
+        self.guard.reset()
         self.clock.reset()
         for a in (self.setpoint_pa, self.target_pa, self.command_a):
             a[:] = 0.0
@@ -351,7 +368,7 @@ class ControlledBank:
 
     def _advance(self, target: Any, pd: Any, pd_dot: Any, pd_ddot: Any, dt: float) -> np.ndarray:
         clock, s = self.clock, self.schedule
-        due = self.clock.steps % getattr(self, "_steps_per_sample", 1) == 0
+        due = self.clock.steps % self._steps_per_sample == 0
         clock.tick(dt)
         if s.advance(clock.start_s):
             self._any_stuck = bool(s.stuck.any())
@@ -373,7 +390,7 @@ class ControlledBank:
         s, plant, ts = self.schedule, self.plant, self.sample_time_s
         reading = self.sensor.sample(plant.pressure_pa)
         np.clip(target, 0.0, self.reference.params.max_pressure, out=self.target_pa)
-        previous = self._release_a
+        previous = self._previous_a
         np.copyto(previous, self.command_a)
         if self._uses_derivatives:
             wanted = self.controller.update(pd, pd_dot, pd_ddot, reading, plant.eccentric_angle_rad,
@@ -390,13 +407,18 @@ class ControlledBank:
             np.copyto(self.command_a, release, where=self.released)
             self.controller.preset(release, self.released)
         np.copyto(self.command_a, previous, where=s.sensor_lost)
+        exhausted = self.guard.apply(self.command_a, motor_angle_rad=plant.motor_angle_rad,
+                                     eccentric_angle_rad=plant.eccentric_angle_rad,
+                                     motor_speed_rad_s=plant.motor_speed_rad_s, pressure_pa=reading)
+        if exhausted.any():
+            self.controller.preset(self.command_a, exhausted)  # no windup against the stroke limit
         self.command_a *= s.drive_ok
-        self._implied_pressure()
+        self.model.pressure_at(plant.x_act_m, out=self.implied_pressure_pa)
         self.monitor.update(self.target_pa, reading, ts, implied_pressure_pa=self.implied_pressure_pa)
 
     def _release_current(self, reading: np.ndarray) -> np.ndarray:
-        """Current of the release law (N,) A (see :class:`ReleaseParams`)."""
-        from wheelbrake.plant import motor_current_for
+        """Current of the release law (N,) A (see :class:`ReleaseParams`), the same array each call."""
+        from wheelbrake.plant import motor_current_into
 
         r, plant = self.release, self.plant
         w = self._omega_dot
@@ -404,20 +426,9 @@ class ControlledBank:
         np.clip(w, -r.max_speed, r.max_speed, out=w)
         w -= plant.motor_speed_rad_s
         w *= r.speed_gain
-        current = motor_current_for(self.model, theta=plant.eccentric_angle_rad,
-                                    omega=plant.motor_speed_rad_s, omega_dot=w, pressure=reading)
-        return np.clip(current, -self.current_limit_a, self.current_limit_a, out=current)
-
-    def _implied_pressure(self) -> None:
-        """Pressure the push-rod position implies through the nominal model (N,) Pa."""
-        from wheelbrake.hydraulics import pressure_from_volume
-
-        x = self.plant.x_act_m
-        for c, curve in enumerate(self._curves):
-            x_eff = x[c] + self._x_offset[c]
-            volume = self._area[c] * x_eff if x_eff > 0.0 else 0.0
-            self.implied_pressure_pa[c] = pressure_from_volume(
-                volume, curve.volume, curve.pressure, len(curve.volume), curve.last_compliance)
+        current = motor_current_into(self.model, theta=plant.eccentric_angle_rad, omega=plant.motor_speed_rad_s,
+                                     omega_dot=w, pressure=reading, out=self._release_a)
+        return np.clip(current, self._lower_limit_a, self.current_limit_a, out=current)
 
     def _freeze(self) -> None:
         """Stuck corners keep the position and pressure they had at onset."""

@@ -27,8 +27,8 @@ import numpy as np
 
 from wheelbrake.actuator_params import ActuatorParams
 from wheelbrake.atomic import atomic_path
-from wheelbrake.identification import BAR, _motor_batch
-from wheelbrake.parameters import load, quantity
+from wheelbrake.identification import _motor_batch
+from wheelbrake.parameters import PA_PER_BAR, load, quantity
 from wheelbrake.paths import CONTROLLERS_DIR, model_file
 from wheelbrake.plant import PlantBank
 
@@ -117,7 +117,7 @@ def full_record(params: ActuatorParams, *, seed: int, settings: BenchSettings | 
     return {"time_s": s.sample_time * np.arange(n),
             "current_a": command + s.current_noise * rng.standard_normal(n),
             "encoder_counts": _quantise(theta / (2.0 * math.pi), s.counts_per_turn),
-            "pressure_bar": measured / BAR}
+            "pressure_bar": measured / PA_PER_BAR}
 
 
 def write_record(path: str | Path, columns: dict[str, np.ndarray]) -> None:

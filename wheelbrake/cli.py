@@ -49,6 +49,21 @@ def finite_float(name: str) -> Callable[[str], float]:
     return parse
 
 
+def int_at_least(name: str, lowest: int) -> Callable[[str], int]:
+    """argparse type: an integer >= ``lowest``, with an error naming the option."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer, got {text!r}") from None
+        if value < lowest:
+            raise argparse.ArgumentTypeError(f"{name} must be >= {lowest}, got {text!r}")
+        return value
+
+    return parse
+
+
 def print_json(payload: dict[str, Any]) -> None:
     """Print a JSON object on stdout (floats as numbers, NaN refused)."""
     json.dump(payload, sys.stdout, indent=2, allow_nan=False)

@@ -13,12 +13,10 @@ from pathlib import Path
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.cli import UsageError, finite_float, positive_float, print_json, print_table
 from wheelbrake.openloop import CALIPERS, MODELS, PROFILES, open_loop, static_equilibrium
-from wheelbrake.parameters import UNIT_SUFFIXES
+from wheelbrake.parameters import PA_PER_BAR
 
 #: Modules whose FIGURES dict (name -> function writing into a folder) the figures command runs.
 FIGURE_MODULES = ("wheelbrake.figures_plant", "wheelbrake.figures_control")
-
-PA_PER_BAR = UNIT_SUFFIXES["bar"][1]  # Pa/bar
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:

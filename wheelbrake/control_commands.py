@@ -1,4 +1,4 @@
-"""`wheelbrake actuator` control subcommands: ``step``, ``bode``, ``tune``, ``identify``.
+"""`wheelbrake actuator` control subcommands: ``step``, ``bode``, ``tune``, ``identify``, ``robustness``.
 
 Bad input (file, key, value, option) raises ParameterError or UsageError before anything is
 written; the console script turns it into a message and exit status 2.
@@ -7,12 +7,14 @@ written; the console script turns it into a message and exit status 2.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
 from pathlib import Path
+from typing import Iterator
 
-from wheelbrake.cli import UsageError, positive_float, print_json, print_table
+from wheelbrake.cli import UsageError, int_at_least, positive_float, print_json, print_table
+from wheelbrake.parameters import PA_PER_BAR
 
-PA_PER_BAR = 1.0e5  # Pa/bar; definition of the bar
 CONTROLLERS = ("pid", "gs-pid", "smc")
 LIMIT_MODES = ("ideal", "realistic")
 METHODS = ("cohen-coon", "ziegler-nichols", "tyreus-luyben")
@@ -51,6 +53,14 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     ident.add_argument("--json", action="store_true", help="print JSON instead of a table")
     ident.set_defaults(handler=run_identify)
 
+    robust = subparsers.add_parser("robustness", help="spread of the step metrics over the Table 7.9 "
+                                                      "parameter ranges (Latin hypercube)")
+    _common(robust)
+    robust.add_argument("--samples", type=int_at_least("--samples", 1), default=20, help="sampled plants")
+    robust.add_argument("--setpoint-bar", type=positive_float("--setpoint-bar"), default=100.0, help="bar")
+    robust.add_argument("--seed", type=int_at_least("--seed", 0), default=1, help="Latin hypercube seed")
+    robust.set_defaults(handler=run_robustness)
+
 
 def _common(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--params", required=True, help="actuator parameter file or name in models/actuators")
@@ -65,15 +75,22 @@ def _common(parser: argparse.ArgumentParser) -> None:
 def _bank(args: argparse.Namespace):
     from wheelbrake.bank import build_controlled
 
-    try:
+    with _usage_errors():
         return build_controlled("ball-screw" if _is_ball_screw(args.params) else "eccentric", params=args.params,
                                 n_corners=1, controller=args.controller, controller_params=args.controller_params,
                                 limits=args.limits)
-    except ValueError as exc:
-        from wheelbrake.parameters import ParameterError
 
-        if isinstance(exc, ParameterError):
-            raise
+
+@contextlib.contextmanager
+def _usage_errors() -> Iterator[None]:
+    """A ValueError from building a bank (other than a ParameterError) is bad command input."""
+    from wheelbrake.parameters import ParameterError
+
+    try:
+        yield
+    except ParameterError:
+        raise
+    except ValueError as exc:
         raise UsageError(str(exc)) from None
 
 
@@ -189,4 +206,40 @@ def run_identify(args: argparse.Namespace) -> int:
     payload["active_bounds"] = ", ".join(fit.active_bounds) or "none"
     payload["start_objectives"] = ", ".join(f"{v:.6g}" for v in fit.start_objectives)
     _show(payload, args.json)
+    return 0
+
+
+def run_robustness(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from wheelbrake.actuator_params import load_actuator_params
+    from wheelbrake.controller_params import default_controller_file, load_controller_params
+    from wheelbrake.robustness import step_spread
+
+    params = load_actuator_params(args.params)
+    if params.mechanism.kind != "eccentric":
+        raise UsageError(f"--params {args.params!r}: the robustness study samples the eccentric actuator, "
+                         f"this file has mechanism.kind = {params.mechanism.kind!r}")
+    controller_file = args.controller_params or default_controller_file(args.controller)
+    load_controller_params(controller_file, kind=args.controller)  # bad file or kind: exit 2 before the run
+    with _usage_errors():
+        result = step_spread(params, controller=args.controller, controller_params=controller_file,
+                             setpoint_pa=args.setpoint_bar * PA_PER_BAR, n_samples=args.samples, seed=args.seed,
+                             limits=args.limits)
+    spread = result.spread()
+    defined = {k: int(np.isfinite(v).sum()) for k, v in result.metrics.items()}
+    head = {"params": params.name, "controller": args.controller,
+            "controller_params": str(args.controller_params or "report"), "limits": args.limits,
+            "setpoint_bar": args.setpoint_bar, "samples": args.samples, "seed": args.seed,
+            "stroke_exhausted": int(result.stroke_exhausted.sum())}
+    if args.json:
+        metrics = {k: _finite({"min": lo, "median": mid, "max": hi, "defined": defined[k]})
+                   for k, (lo, mid, hi) in spread.items()}
+        print_json({**head, "metrics": metrics})
+        return 0
+    _show(head, False)
+    print(f"{'metric':24}{'min':>13}{'median':>13}{'max':>13}{'defined':>9}")
+    for k, values in spread.items():
+        shown = "".join(f"{v:13.5g}" if math.isfinite(v) else f"{'-':>13}" for v in values)
+        print(f"{k:24}{shown}{defined[k]:9d}")
     return 0

@@ -26,9 +26,9 @@ from wheelbrake.bank import build_controlled
 from wheelbrake.control_commands import REPORT_TABLES
 from wheelbrake.controller_params import load_controller_params
 from wheelbrake.figures_plant import write_csv
+from wheelbrake.parameters import PA_PER_BAR
 from wheelbrake.step_metrics import StepTrace, run_step
 
-PA_PER_BAR = 1.0e5  # Pa/bar; definition of the bar
 SETPOINTS_BAR = (10.0, 20.0, 40.0, 60.0, 80.0, 100.0, 120.0)  # bar; report Table 6.4 setpoints
 PID_RUN_S = 0.5  # s; time axis of report Fig. 6.2-6.3
 SCHEDULE_RUN_S = 1.0  # s; time axis of report Fig. 6.5 and 6.7

@@ -19,9 +19,8 @@ from matplotlib.figure import Figure
 from wheelbrake import atomic
 from wheelbrake.actuator_params import ActuatorParams, load_actuator_params
 from wheelbrake.openloop import OpenLoopResult, open_loop, static_equilibrium
-from wheelbrake.parameters import UNIT_SUFFIXES
+from wheelbrake.parameters import PA_PER_BAR, UNIT_SUFFIXES
 
-PA_PER_BAR = UNIT_SUFFIXES["bar"][1]  # Pa/bar
 MM_PER_M = 1.0 / UNIT_SUFFIXES["mm"][1]  # mm/m
 DESIGN_PRESSURE_PA = 12.0e6  # Pa; report design goal, 120 bar (Sec. 1.2)
 STEPS_CURRENT_A = 6.0  # A; report App. D default i_motor, used for the stick-slip test

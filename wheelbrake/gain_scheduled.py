@@ -4,9 +4,35 @@ interpolated linearly in the setpoint pressure (held at the end values outside t
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from wheelbrake.controller_params import GainScheduleParams
 from wheelbrake.pid import DiscretePID
+
+
+@njit(cache=True)
+def _interp_into(x, xp, fp, out):
+    """``numpy.interp(x, xp, fp)`` (same arithmetic, ends held) written into ``out``; x, out (N,)."""
+    last = len(xp) - 1
+    for i in range(len(x)):
+        v = x[i]
+        if last == 0:
+            out[i] = fp[0]
+        elif v != v:
+            out[i] = v
+        elif v < xp[0]:
+            out[i] = fp[0]
+        elif v >= xp[last]:
+            out[i] = fp[last]
+        else:
+            j = 0
+            while xp[j + 1] <= v:
+                j += 1
+            if xp[j] == v:
+                out[i] = fp[j]
+            else:
+                slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+                out[i] = slope * (v - xp[j]) + fp[j]
 
 
 class GainScheduledPID:
@@ -24,7 +50,7 @@ class GainScheduledPID:
                                tracking_time_s=params.tracking_time)
 
     def gains_at(self, setpoint_pa: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(Kp, Ki, Kd), each shaped like ``setpoint_pa`` (Pa), by linear interpolation."""
+        """(Kp, Ki, Kd), each shaped like ``setpoint_pa`` (Pa), by linear interpolation (new arrays)."""
         p, kp, ki, kd = self._table
         return np.interp(setpoint_pa, p, kp), np.interp(setpoint_pa, p, ki), np.interp(setpoint_pa, p, kd)
 
@@ -33,7 +59,10 @@ class GainScheduledPID:
         """Schedule on ``schedule_pa`` (N,) Pa (default: the setpoint), then one PID sample on
         the error ``setpoint_pa - measured_pa`` -> current (N,) A."""
         on = setpoint_pa if schedule_pa is None else schedule_pa
-        self.pid.kp[:], self.pid.ki[:], self.pid.kd[:] = self.gains_at(on)
+        p, kp, ki, kd = self._table
+        _interp_into(on, p, kp, self.pid.kp)
+        _interp_into(on, p, ki, self.pid.ki)
+        _interp_into(on, p, kd, self.pid.kd)
         return self.pid.update(setpoint_pa, measured_pa)
 
     @property

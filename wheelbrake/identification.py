@@ -33,12 +33,11 @@ from scipy.optimize import least_squares
 
 from wheelbrake import friction
 from wheelbrake.actuator_params import ActuatorParams
-from wheelbrake.parameters import ParameterError, quantity, read_toml
+from wheelbrake.parameters import PA_PER_BAR, ParameterError, quantity, read_toml
 from wheelbrake.paths import CONTROLLERS_DIR, model_file
 from wheelbrake.plant import PlantBank
 
 DEFAULT_FILE = CONTROLLERS_DIR / "identification.toml"
-BAR = 1.0e5  # Pa/bar; definition of the bar
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,7 +86,7 @@ def read_bench_csv(path: str | Path, *, counts_per_turn: int) -> BenchRecord:
         raise ParameterError(path, "", "", "non-finite values")
     pressure = columns.get("pressure_bar")
     return BenchRecord(time_s=t, current_a=columns["current_a"], encoder_counts=columns.get("encoder_counts"),
-                       pressure_pa=None if pressure is None else pressure * BAR, counts_per_turn=counts_per_turn)
+                       pressure_pa=None if pressure is None else pressure * PA_PER_BAR, counts_per_turn=counts_per_turn)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -300,10 +299,10 @@ def fit_full(params: ActuatorParams, record: BenchRecord, *, starts: Sequence[Se
     if record.pressure_pa is None:
         raise ParameterError("record", "pressure_bar", "", "the full fit needs a pressure_bar column")
     settings, _, bounds = load_settings(settings_file)
-    nominal = np.array([params.fluid.bulk_modulus, params.derived.viscous_total, BAR, 1.0])
+    nominal = np.array([params.fluid.bulk_modulus, params.derived.viscous_total, PA_PER_BAR, 1.0])
     lower = np.array([bounds["bulk_modulus"][0], bounds["viscous"][0], 0.0, bounds["curve_scale"][0]]) * nominal
     upper = np.array([bounds["bulk_modulus"][1], bounds["viscous"][1], 0.0, bounds["curve_scale"][1]]) * nominal
-    lower[2], upper[2] = (b * BAR for b in bounds["pressure_offset_bar"])
+    lower[2], upper[2] = (b * PA_PER_BAR for b in bounds["pressure_offset_bar"])
     free = np.array([True, True, True, len(params.compliance.curve_volume) > 0])
-    return _fit(lambda v: simulate_full(params, v, record, settings), record.pressure_pa, BAR, FULL_NAMES,
+    return _fit(lambda v: simulate_full(params, v, record, settings), record.pressure_pa, PA_PER_BAR, FULL_NAMES,
                 nominal, lower, upper, [nominal * np.asarray(s, float) for s in starts], settings, free)

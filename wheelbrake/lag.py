@@ -68,10 +68,12 @@ class LagBank:
         self._delay_steps = np.rint(self.dead_time_s / dt).astype(np.int64)
         self._length = int(self._delay_steps.max()) + 1
         self._line = np.zeros(self._length * n)
+        self._slots = [self._line[k * n:(k + 1) * n] for k in range(self._length)]  # views, one per step
         self._column = np.arange(n, dtype=np.int64)
         self._head = 0
         self._gain = -np.expm1(-dt / self.time_constant_s)
         self._max_change = self.max_rate_pa_s * dt
+        self._min_change = -self._max_change
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
         """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
@@ -83,7 +85,7 @@ class LagBank:
         np.copyto(self.setpoint_pa, setpoint_pa)
         # delay line: write the newest clipped setpoint, read each corner's delayed one
         head = self._head
-        line = self._line[head * n:(head + 1) * n]
+        line = self._slots[head]
         np.clip(self.setpoint_pa, 0.0, self.max_pressure_pa, out=line)
         line *= s.drive_ok
         np.subtract(head, self._delay_steps, out=self._index)
@@ -95,7 +97,7 @@ class LagBank:
         # lag, rate limit, stuck corners keep their pressure
         np.subtract(self._delayed, self.pressure_pa, out=self._change)
         self._change *= self._gain
-        np.clip(self._change, -self._max_change, self._max_change, out=self._change)
+        np.clip(self._change, self._min_change, self._max_change, out=self._change)
         self._change *= s.movable
         self.pressure_pa += self._change
         self.monitor.update(self.setpoint_pa, self.sensor.sample(self.pressure_pa), dt)

@@ -2,15 +2,14 @@
 
 Current profiles (A, commanded) for ``open_loop``:
 - ``step``: i(t) = i for t >= 0;
-- ``smoothstep``: report App. A.3, i(t) = i (0.5 + 0.5 tanh(200 t - 1.5 pi)), the shape clipped to
-  0 below 0.001 and to 1 above 0.999;
+- ``smoothstep``: report App. A.3, i(t) = i s(t) with the smooth unit step s of
+  wheelbrake.reference_filter.smoothstep (0.5 + 0.5 tanh(200 t - 1.5 pi), clipped to 0 and 1);
 - ``steps``: the stick-slip test of Fig. 5.19-5.20, +i, -i, +i from t = 0, 0.5 and 1 s.
 """
 
 from __future__ import annotations
 
 import dataclasses
-import math
 from typing import Callable
 
 import numpy as np
@@ -19,15 +18,12 @@ from wheelbrake import hydraulics, mechanism
 from wheelbrake.actuator_params import ActuatorParams, BallScrewParams
 from wheelbrake.plant import PlantBank
 from wheelbrake.reference import simulate_reference
+from wheelbrake.reference_filter import load_smoothstep_params, smoothstep
 
 PROFILES = ("step", "smoothstep", "steps")
 MODELS = ("fast", "reference")
 CALIPERS = ("quasi-static", "full")
 
-SMOOTHSTEP_RATE = 200.0  # 1/s; report App. A.3
-SMOOTHSTEP_OFFSET = 1.5 * math.pi  # 1; report App. A.3
-SMOOTHSTEP_LOW = 0.001  # 1; report App. A.3 (shape clipped to 0 below)
-SMOOTHSTEP_HIGH = 0.999  # 1; report App. A.3 (shape clipped to 1 above)
 STEPS_TIMES_S = (0.0, 0.5, 1.0)  # s; report Sec. 5.3, Fig. 5.19
 STEPS_SIGNS = (1.0, -1.0, 1.0)  # 1; report Sec. 5.3: +i, -i, +i
 RISE_FRACTION = 0.9  # 1; time_to_90pct_s measures the rise to 90 % of the final pressure
@@ -77,13 +73,10 @@ def current_profile(profile: str, current_a: float) -> tuple[Callable[[float], f
     if profile == "step":
         return (lambda t: current_a), ()
     if profile == "smoothstep":
+        shape = load_smoothstep_params()
+
         def smooth(t: float) -> float:
-            shape = 0.5 + 0.5 * math.tanh(SMOOTHSTEP_RATE * t - SMOOTHSTEP_OFFSET)
-            if shape <= SMOOTHSTEP_LOW:
-                shape = 0.0
-            elif shape >= SMOOTHSTEP_HIGH:
-                shape = 1.0
-            return current_a * shape
+            return current_a * float(smoothstep(t, shape)[0])
 
         return smooth, ()
     if profile == "steps":

@@ -47,6 +47,8 @@ UNIT_SUFFIXES: dict[str, tuple[str, float]] = {
     "pct": ("1", 1.0e-2),
 }
 
+PA_PER_BAR: float = UNIT_SUFFIXES["bar"][1]  # Pa/bar, for inputs and outputs given in bar
+
 
 class ParameterError(ValueError):
     """Bad parameter input: names the file, the key path, the value and what was expected."""

@@ -42,6 +42,7 @@ class DiscretePID:
         self.kp, self.ki, self.kd = np.full(n, kp, float), np.full(n, ki, float), np.full(n, kd, float)
         self.filter_coefficient = filter_coefficient
         self.current_limit_a = np.broadcast_to(np.asarray(current_limit, float), (n,)).copy()
+        self._lower_limit_a = -self.current_limit_a
         self.anti_windup = anti_windup
         self.tracking_time_s = tracking_time_s
         self.integral_a = np.zeros(n)
@@ -77,9 +78,10 @@ class DiscretePID:
         np.multiply(self.kp, e, out=u)
         u += self.integral_a
         u += d
-        np.clip(u, -self.current_limit_a, self.current_limit_a, out=self.current_a)
+        np.clip(u, self._lower_limit_a, self.current_limit_a, out=self.current_a)
         # state updates (forward Euler)
-        self.filter_a += ts * d
+        d *= ts
+        self.filter_a += d
         if self.anti_windup == "clamping":
             # integrate unless saturated with the error pushing further out
             np.equal(u, self.current_a, out=self._free)

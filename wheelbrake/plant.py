@@ -161,6 +161,13 @@ def _quasi_static_pressure(co, x, knot_volume, knot_pressure, count, last_compli
                                            last_compliance)
 
 
+@njit(cache=True)
+def _pressure_kernel(coef, knot_volume, knot_pressure, knot_count, last_compliance, x_act, out):
+    for c in range(coef.shape[0]):
+        out[c] = _quasi_static_pressure(coef[c], x_act[c], knot_volume[c], knot_pressure[c], knot_count[c],
+                                        last_compliance[c])
+
+
 #: Kernel status codes.
 OK, NOT_FINITE, OVERSPEED, OVERPRESSURE = 0, 1, 2, 3
 
@@ -268,10 +275,14 @@ class PlantBank:
             array[:] = 0.0
         self.stuck[:] = True
         self.time_s = 0.0
-        for c in range(self.n_corners):
-            self.pressure_pa[c] = _quasi_static_pressure(
-                self.coef[c], 0.0, self._knot_volume[c], self._knot_pressure[c], self._knot_count[c],
-                self._last[c])
+        self.pressure_at(self.x_act_m, out=self.pressure_pa)
+
+    def pressure_at(self, x_act_m: np.ndarray, *, out: np.ndarray) -> np.ndarray:
+        """Quasi-static pressure (Pa) each corner's push-rod travel ``x_act_m`` (N,) m implies,
+        written into ``out`` (N,), which is returned (no allocation)."""
+        _pressure_kernel(self.coef, self._knot_volume, self._knot_pressure, self._knot_count, self._last,
+                         x_act_m, out)
+        return out
 
     def step(self, current_cmd_a: np.ndarray, dt: float) -> np.ndarray:
         """Advance all corners by ``dt`` (s) under commanded currents ``current_cmd_a`` (N,) (A).
@@ -308,17 +319,41 @@ class PlantBank:
 
 
 @njit(cache=True)
+def motor_balance(co, theta, omega, pressure):
+    """Torques on the motor of one corner (coefficient row ``co``) without current, at gearbox
+    angle ``theta`` (rad), motor speed ``omega`` (rad/s) and pressure ``pressure`` (Pa):
+    (load N m: pressure, pre-load and piston inertia; damping N m s: viscous and piston damping
+    (the torque is damping * omega); friction N m: T_slip sign(omega); effective inertia kg m^2)."""
+    x, jac, curv = _kinematics(co, theta)
+    load, damping, inertia = _motor_terms(co, x, jac, curv, omega, 0.0, pressure)
+    friction_torque = 0.0
+    if omega > 0.0:
+        friction_torque = co[COL_SLIP]
+    elif omega < 0.0:
+        friction_torque = -co[COL_SLIP]
+    return load, damping, friction_torque, inertia
+
+
+@njit(cache=True)
+def current_for_corner(co, theta, omega, omega_dot, pressure):
+    """Motor current (A) giving ``omega_dot`` (rad/s^2) for one corner's coefficient row ``co``
+    at gearbox angle ``theta`` (rad), motor speed ``omega`` (rad/s), pressure ``pressure`` (Pa)."""
+    load, damping, fric, inertia = motor_balance(co, theta, omega, pressure)
+    return (inertia * omega_dot + damping * omega + fric - load) / co[COL_TORQUE_CONSTANT]
+
+
+@njit(cache=True)
 def _current_for_kernel(coef, theta, omega, omega_dot, pressure, out):
     for c in range(coef.shape[0]):
-        co = coef[c]
-        x, jac, curv = _kinematics(co, theta[c])
-        load, damping, inertia = _motor_terms(co, x, jac, curv, omega[c], 0.0, pressure[c])
-        fric = 0.0
-        if omega[c] > 0.0:
-            fric = co[COL_SLIP]
-        elif omega[c] < 0.0:
-            fric = -co[COL_SLIP]
-        out[c] = (inertia * omega_dot[c] + damping * omega[c] + fric - load) / co[COL_TORQUE_CONSTANT]
+        out[c] = current_for_corner(coef[c], theta[c], omega[c], omega_dot[c], pressure[c])
+
+
+def motor_current_into(bank: PlantBank, *, theta: np.ndarray, omega: np.ndarray, omega_dot: np.ndarray,
+                       pressure: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """:func:`motor_current_for` of a bank without allocating: every input a float64 (N,) array,
+    the currents (A) written into ``out`` (N,), which is returned."""
+    _current_for_kernel(bank.coef, theta, omega, omega_dot, pressure, out)
+    return out
 
 
 def motor_current_for(params_or_bank: ActuatorParams | PlantBank, *, theta: float | np.ndarray,
@@ -328,7 +363,8 @@ def motor_current_for(params_or_bank: ActuatorParams | PlantBank, *, theta: floa
     speed ``omega`` (rad/s) and pressure ``pressure`` (Pa): the motor equation solved for i.
 
     Friction is taken as T_slip sign(omega) (0 at omega = 0). Inputs broadcast to (N,) for a bank of
-    N corners (or to their common shape for one parameter set); returns an array of that shape.
+    N corners (or to their common shape for one parameter set); returns a new array of that shape
+    (per-step code uses :func:`motor_current_into`).
     """
     if isinstance(params_or_bank, PlantBank):
         coef = params_or_bank.coef

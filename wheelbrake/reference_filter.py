@@ -111,12 +111,12 @@ class ReferenceFilter:
         (f11, f12, f21, f22), (g1, g2) = self._phi, self._gamma
         np.copyto(self._old_r, r)
         r *= f11
-        r += f12 * v
-        r += g1 * u
+        r += np.multiply(v, f12, out=du)
+        r += np.multiply(u, g1, out=du)
         v *= f22
-        v += f21 * self._old_r
-        v += g2 * u
+        v += np.multiply(self._old_r, f21, out=du)
+        v += np.multiply(u, g2, out=du)
         # r_ddot at the new instant, with u as it will be held over the next sample
         np.subtract(u, r, out=a)
         a *= w * w
-        a -= (2.0 * w) * v
+        a -= np.multiply(v, 2.0 * w, out=du)

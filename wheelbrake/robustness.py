@@ -69,10 +69,13 @@ def latin_hypercube(n_samples: int, *, seed: int, ranges: dict[str, tuple[float,
 
 @dataclasses.dataclass(frozen=True)
 class RobustnessResult:
-    """Step metrics (S,) per metric name over S sampled plants, and their spread."""
+    """Step metrics (S,) per metric name over S sampled plants, and their spread;
+    ``stroke_exhausted`` (S,) bool: the plant's stroke ran out before the setpoint (held at the
+    stroke guard's limit at the end of the run)."""
 
     samples: tuple[dict[str, float], ...]
     metrics: dict[str, np.ndarray]
+    stroke_exhausted: np.ndarray
 
     def spread(self) -> dict[str, tuple[float, float, float]]:
         """metric -> (min, median, max) over the samples where it is defined (NaN if nowhere)."""
@@ -98,7 +101,7 @@ def step_spread(params: ActuatorParams, *, controller: str, controller_params: s
     trace = run_step(bank, setpoint_pa=setpoint_pa, duration_s=duration_s, dt=dt)
     rows = [trace_metrics(trace, bank, corner=c).as_dict() for c in range(n_samples)]
     metrics = {k: np.array([r[k] for r in rows]) for k in rows[0]}
-    return RobustnessResult(samples=tuple(samples), metrics=metrics)
+    return RobustnessResult(samples=tuple(samples), metrics=metrics, stroke_exhausted=bank.stroke_exhausted.copy())
 
 
 def compare(params: ActuatorParams, controllers: Sequence[tuple[str, str]], *, setpoint_pa: float,

@@ -11,13 +11,14 @@ which fix the pressure acceleration the plant must produce:
 The plant is inverted for the motor current through its nominal model: P_dot and P_ddot map to
 the push rod by the quasi-static caliper, P = A_act x_eff / C, so x_ddot = P_ddot C / A_act, then
 omega_dot = (x_ddot - x'' (n omega)^2) / (n x') and i from the motor equation
-(:func:`wheelbrake.plant.motor_current_for`). P_dot is not measured: it is the model's
+(:func:`wheelbrake.plant.current_for_corner`). P_dot is not measured: it is the model's
 A_act x' n omega / C (0 in the pad-gap dead zone). phi = 0 gives sign(s) (chattering).
 Inputs: P_d and two derivatives, measured P, gearbox angle theta and motor speed omega.
 """
 
 from __future__ import annotations
 
+import sys
 from typing import Sequence
 
 import numpy as np
@@ -28,7 +29,9 @@ from wheelbrake.actuator_params import ActuatorParams
 from wheelbrake.controller_params import SMCParams
 from wheelbrake.plant import (COL_AREA_ACT, COL_CRANK_RADIUS, COL_GAP_OFFSET, COL_INITIAL_DISPLACEMENT,
                               COL_KIND, COL_LEAD_PER_RAD, COL_RATIO, COL_ROD_LENGTH, COL_START_ANGLE,
-                              PlantBank, motor_current_for)
+                              PlantBank, current_for_corner)
+
+_FLOAT_MAX = sys.float_info.max  # what numpy.nan_to_num puts for an infinite command
 
 
 def model_compliance(params: ActuatorParams) -> float:
@@ -38,10 +41,12 @@ def model_compliance(params: ActuatorParams) -> float:
 
 
 @njit(cache=True)
-def _surface_kernel(coef, compliance, theta, omega, pd, pd_dot, pd_ddot, measured, integral,
-                    k, lambda1, lambda2, eta, phi, surface, pressure_rate, omega_dot):
-    """Per corner: s, the model P_dot and the motor acceleration omega_dot that gives the
-    reaching law's P_ddot. Arrays (N,); writes surface, pressure_rate, omega_dot."""
+def _update_kernel(coef, compliance, theta, omega, pd, pd_dot, pd_ddot, measured, integral, current_limit,
+                   sample_time, k, lambda1, lambda2, eta, phi, surface, pressure_rate, omega_dot, current):
+    """Per corner: s, the model P_dot, the motor acceleration omega_dot that gives the reaching
+    law's P_ddot, the current command for it (NaN -> 0, clipped to +-current_limit) and the
+    clamped integral update. Arrays (N,); writes surface, pressure_rate, omega_dot, current and
+    integral."""
     for c in range(coef.shape[0]):
         co = coef[c]
         n = co[COL_RATIO]
@@ -62,9 +67,23 @@ def _surface_kernel(coef, compliance, theta, omega, pd, pd_dot, pd_ddot, measure
                                + (k * lambda2 + 1.0) * e_dot + eta * sat) / lambda2
         x_ddot = p_ddot / stiffness
         nw = n * omega[c]
-        omega_dot[c] = (x_ddot - curv * nw * nw) / (n * jac)
+        w_dot = (x_ddot - curv * nw * nw) / (n * jac)
+        wanted = current_for_corner(co, theta[c], omega[c], w_dot, measured[c])
+        if wanted != wanted:  # NaN (at a dead centre x' = 0): no command
+            wanted = 0.0
+        elif wanted > _FLOAT_MAX:
+            wanted = _FLOAT_MAX
+        elif wanted < -_FLOAT_MAX:
+            wanted = -_FLOAT_MAX
+        limit = current_limit[c]
+        applied = limit if wanted > limit else (-limit if wanted < -limit else wanted)
+        # clamping anti-windup: integrate unless saturated with the error pushing further out
+        if applied == wanted or wanted * e <= 0.0:
+            integral[c] += e * sample_time
         surface[c] = s
         pressure_rate[c] = p_dot
+        omega_dot[c] = w_dot
+        current[c] = applied
 
 
 class SlidingModeController:
@@ -89,9 +108,6 @@ class SlidingModeController:
         self.pressure_rate_pa_s = np.zeros(n)
         self.omega_dot = np.zeros(n)
         self.current_a = np.zeros(n)
-        self._e = np.zeros(n)
-        self._free = np.zeros(n, dtype=bool)
-        self._mask = np.zeros(n, dtype=bool)
 
     def reset(self) -> None:
         for a in (self.integral_pa_s, self.surface_pa, self.pressure_rate_pa_s, self.current_a):
@@ -105,23 +121,11 @@ class SlidingModeController:
     def update(self, pd: np.ndarray, pd_dot: np.ndarray, pd_ddot: np.ndarray, measured_pa: np.ndarray,
                theta: np.ndarray, omega: np.ndarray) -> np.ndarray:
         """One sample -> motor current command (N,) A. P_d (Pa), P_d_dot (Pa/s), P_d_ddot (Pa/s^2),
-        measured P (Pa), gearbox angle theta (rad), motor speed omega (rad/s), all (N,)."""
+        measured P (Pa), gearbox angle theta (rad), motor speed omega (rad/s), all float64 (N,).
+        Returns ``current_a``, the same array each call."""
         p = self.params
-        _surface_kernel(self.model.coef, self.compliance, theta, omega, pd, pd_dot, pd_ddot, measured_pa,
-                        self.integral_pa_s, p.k, p.lambda1, p.lambda2, p.eta, p.boundary_layer,
-                        self.surface_pa, self.pressure_rate_pa_s, self.omega_dot)
-        wanted = motor_current_for(self.model, theta=theta, omega=omega, omega_dot=self.omega_dot,
-                                   pressure=measured_pa)
-        np.nan_to_num(wanted, copy=False, nan=0.0)
-        np.clip(wanted, -self.current_limit_a, self.current_limit_a, out=self.current_a)
-        # clamping anti-windup on int(e)
-        e = self._e
-        np.subtract(pd, measured_pa, out=e)
-        np.equal(wanted, self.current_a, out=self._free)
-        np.multiply(wanted, e, out=wanted)
-        np.less_equal(wanted, 0.0, out=self._mask)
-        self._free |= self._mask
-        e *= self.sample_time_s
-        e *= self._free
-        self.integral_pa_s += e
+        _update_kernel(self.model.coef, self.compliance, theta, omega, pd, pd_dot, pd_ddot, measured_pa,
+                       self.integral_pa_s, self.current_limit_a, self.sample_time_s, p.k, p.lambda1, p.lambda2,
+                       p.eta, p.boundary_layer, self.surface_pa, self.pressure_rate_pa_s, self.omega_dot,
+                       self.current_a)
         return self.current_a

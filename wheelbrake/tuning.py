@@ -31,6 +31,7 @@ from typing import Sequence
 import numpy as np
 
 from wheelbrake.actuator_params import ActuatorParams
+from wheelbrake.bank import DEFAULT_SAMPLE_TIME_S
 from wheelbrake.controller_params import PIDParams
 from wheelbrake.openloop import static_equilibrium
 from wheelbrake.parameters import load, quantity
@@ -191,7 +192,9 @@ def _p_only_run(params: ActuatorParams, kp: float, setpoint_pa: float, s: Tuning
 
     settle = dataclasses.replace(load_controller_params(default_controller_file("pid")),
                                  current_limit=s.search_current_limit)
-    bank = ControlledBank([params], settle, sample_time_s=sample_time_s, monitor=load_monitor_params())
+    # the bare loop: the stroke guard would bound a growing oscillation and hide it
+    bank = ControlledBank([params], settle, sample_time_s=sample_time_s, monitor=load_monitor_params(),
+                          stroke_guard=False)
     target = np.array([setpoint_pa])
     zeros = np.zeros(1)
     for _ in range(int(round(s.settle_duration / s.dt))):
@@ -207,7 +210,7 @@ def _p_only_run(params: ActuatorParams, kp: float, setpoint_pa: float, s: Tuning
     return s.dt * np.arange(1, n + 1), p
 
 
-def ultimate_gain(params: ActuatorParams, setpoint_pa: float, *, sample_time_s: float = 5e-3,
+def ultimate_gain(params: ActuatorParams, setpoint_pa: float, *, sample_time_s: float = DEFAULT_SAMPLE_TIME_S,
                   settings: TuningSettings | None = None) -> tuple[float, float]:
     """(Ku A/Pa, Pu s) by bisection of the P-only gain on oscillation growth (see module doc)."""
     from wheelbrake.errors import SimulationError
@@ -249,7 +252,7 @@ class RetuneResult:
 def retune(params: ActuatorParams, setpoints_pa: Sequence[float], *, kp_grid: Sequence[float],
            ki_ratio_grid: Sequence[float], kd_grid: Sequence[float], current_limit: float,
            max_overshoot_pa: float, max_error_pa: float, duration_s: float, reference: str = "setpoint",
-           sample_time_s: float = 5e-3, settings: TuningSettings | None = None) -> list[RetuneResult]:
+           sample_time_s: float = DEFAULT_SAMPLE_TIME_S, settings: TuningSettings | None = None) -> list[RetuneResult]:
     """Grid search (Kp, Ki = ratio Kp, Kd) per setpoint: the fastest time to 2 % whose overshoot
     and |steady-state error| stay within the bounds (Pa). Raises ValueError where none does."""
     from wheelbrake.bank import ControlledBank

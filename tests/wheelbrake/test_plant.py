@@ -9,7 +9,7 @@ from conftest import BAR, replace
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.errors import SimulationError
 from wheelbrake.openloop import open_loop
-from wheelbrake.plant import PlantBank, StateIndex, motor_current_for, pressure_of, rhs
+from wheelbrake.plant import PlantBank, StateIndex, motor_current_for, motor_current_into, pressure_of, rhs
 
 SHIPPED = ["report_design", "ball_screw", "identified_motor", "identified_full", "bench_realistic", "high_fidelity"]
 RPM = 60 / (2 * math.pi)
@@ -78,6 +78,24 @@ def test_motor_current_for_a_bank_broadcasts_per_corner(design):
     assert out.shape == (2,) and out[0] != out[1]
     single = motor_current_for(design, theta=0.5, omega=0.0, omega_dot=0.0, pressure=60 * BAR)
     assert out[0] == single
+
+
+def test_motor_current_into_writes_the_same_currents_in_place(design):
+    bank = PlantBank([design, load_actuator_params("identified_motor")], n_corners=2)
+    theta, omega = np.array([0.5, 1.1]), np.array([300.0, -40.0])
+    omega_dot, pressure = np.array([2e4, -1e3]), np.array([60.0, 20.0]) * BAR
+    out = np.full(2, np.nan)
+    assert motor_current_into(bank, theta=theta, omega=omega, omega_dot=omega_dot, pressure=pressure, out=out) is out
+    assert np.array_equal(out, motor_current_for(bank, theta=theta, omega=omega, omega_dot=omega_dot,
+                                                 pressure=pressure))
+
+
+def test_pressure_at_is_the_pressure_the_bank_steps_to(design):
+    bank = PlantBank(design, n_corners=3)
+    for _ in range(100):
+        bank.step(np.array([20.0, 8.0, 0.0]), 1e-3)
+    implied = bank.pressure_at(bank.x_act_m, out=np.zeros(3))
+    assert np.array_equal(implied, bank.pressure_pa) and implied[0] > 0.0
 
 
 def test_bank_state_arrays_reset_and_determinism(design):

@@ -1,6 +1,5 @@
 """Sine response and -3 dB bandwidth: closed form for the lag baseline, and the controlled actuator."""
 
-import dataclasses
 import math
 
 import numpy as np

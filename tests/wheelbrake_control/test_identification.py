@@ -8,7 +8,8 @@ import pytest
 
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.bench_data import full_record, motor_record
-from wheelbrake.identification import BAR, fit_full, fit_motor, motor_nominal, read_bench_csv
+from wheelbrake.identification import fit_full, fit_motor, motor_nominal, read_bench_csv
+from wheelbrake.parameters import PA_PER_BAR as BAR
 from wheelbrake.parameters import ParameterError
 
 DATA = Path(__file__).resolve().parent.parent / "data"

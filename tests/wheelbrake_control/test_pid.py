@@ -45,6 +45,16 @@ def test_gain_schedule_interpolates_table_6_4():
     assert np.allclose(gs.gains_at(np.array([0.0]))[0], 2.0e-6)
 
 
+def test_scheduled_update_writes_the_interpolated_gains_into_the_pid():
+    gs = GainScheduledPID(load_controller_params("gs_pid_report"), n_corners=5, sample_time_s=TS,
+                          current_limit=100.0)
+    schedule = np.array([-1e5, 10e5, 33.3e5, 120e5, 300e5])  # below, on, between and above the table
+    gains = [g.copy() for g in (gs.pid.kp, gs.pid.ki, gs.pid.kd)]
+    gs.update(np.full(5, 50e5), np.zeros(5), schedule_pa=schedule)
+    for written, expected, before in zip((gs.pid.kp, gs.pid.ki, gs.pid.kd), gs.gains_at(schedule), gains):
+        assert np.array_equal(written, expected) and not np.array_equal(written, before)
+
+
 def test_unstable_derivative_filter_is_refused():
     with pytest.raises(ValueError, match="unstable"):
         DiscretePID(n_corners=1, sample_time_s=TS, kp=0, ki=0, kd=0, filter_coefficient=400.0,
