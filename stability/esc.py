@@ -1,0 +1,125 @@
+"""ESC: yaw-rate reference, sideslip bound, yaw-moment demand and its allocation to one wheel.
+
+Reference (linear single-track model, road-wheel angle delta = steering-wheel angle / ratio):
+
+    r_ref = v delta / (L + K_us v^2),   |r_ref| <= friction_bound_factor * mu g / v
+
+followed through a first-order lag (``reference_lag_time``, the car's own yaw response time) so
+the controller does not brake against the normal delay of a turn-in.
+
+Yaw moment demand (positive counter-clockwise seen from above), active outside a deadband
+(deadband + deadband_fraction |r_ref|, left again below exit_fraction of it):
+
+    M = I_z (k_r (r_ref - r) + k_beta (beta - sat(beta, beta_max)))
+
+Allocation: braking a left wheel yaws left, so M > 0 brakes a left wheel, M < 0 a right one.
+Oversteer (the yaw rate must shrink, (r_ref - r) r < 0, or the sideslip bound is exceeded): the
+outer front wheel. Understeer: the inner rear wheel up to its grip mu_i F_z,i, the rest on the
+inner front. A faulted corner is skipped in favour of the other wheel of the same side. Brake
+force F = |M| / (track / 2) becomes pressure F R / G_i; ABS later limits the wheel's slip. While
+the driver brakes, the other side's front wheel also releases ``release_share`` of that force
+(a negative pressure here, taken off its base pressure): on split friction the low side cannot
+add, so the high side gives up.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stability.ecu_params import YawControlParams
+from stability.measurements import EcuVehicleData
+
+FL, FR, RL, RR = 0, 1, 2, 3
+
+
+class YawControl:
+    """ESC yaw-moment controller; :meth:`update` returns the additional pressure (4,) in Pa."""
+
+    def __init__(self, params: YawControlParams, vehicle: EcuVehicleData, *, dt: float,
+                 gravity: float, max_pressure: float) -> None:
+        self.params = params
+        self._lag_blend = dt / (params.reference_lag_time + dt)
+        self._vehicle = vehicle
+        self._gravity = gravity
+        self._max_pressure = max_pressure
+        self._gain = np.asarray(vehicle.brake_torque_per_pa, dtype=float)
+        self._half_track = vehicle.half_track
+        self._radius = vehicle.rolling_radius
+        self.yaw_rate_reference = np.zeros(1)
+        self.yaw_rate_error = np.zeros(1)
+        self.yaw_moment_demand = np.zeros(1)
+        self.active = np.zeros(1, dtype=bool)
+        self.oversteer = np.zeros(1, dtype=bool)
+        self.pressure_pa = np.zeros(4)
+
+    def steady_reference(self, speed_mps: float, steer_wheel_angle_rad: float,
+                         friction: float) -> float:
+        """Steady-state yaw rate in rad/s (single-track model, bounded by the friction)."""
+        v = self._vehicle
+        delta = steer_wheel_angle_rad / v.steering_ratio
+        linear = speed_mps * delta / (v.wheelbase + v.understeer_gradient * speed_mps * speed_mps)
+        bound = (self.params.friction_bound_factor * friction * self._gravity
+                 / max(speed_mps, self.params.min_speed))
+        return min(max(linear, -bound), bound)
+
+    def update_reference(self, speed_mps: float, steer_wheel_angle_rad: float,
+                         friction: float) -> float:
+        """Advance the lagged yaw-rate reference one sample; returns it in rad/s."""
+        steady = self.steady_reference(speed_mps, steer_wheel_angle_rad, friction)
+        r_ref = float(self.yaw_rate_reference[0])
+        r_ref += (steady - r_ref) * self._lag_blend
+        self.yaw_rate_reference[0] = r_ref
+        return r_ref
+
+    def update(self, *, speed_mps: float, yaw_rate_rad_s: float, steer_wheel_angle_rad: float,
+               sideslip_rad: float, friction: float, wheel_friction: np.ndarray,
+               load_n: np.ndarray, fault: np.ndarray) -> np.ndarray:
+        """ESC pressure (4,) in Pa to add to the base brake; a view."""
+        p = self.params
+        out = self.pressure_pa
+        out[:] = 0.0
+        r_ref = self.update_reference(speed_mps, steer_wheel_angle_rad, friction)
+        error = r_ref - yaw_rate_rad_s
+        self.yaw_rate_error[0] = error
+        excess = sideslip_rad - min(max(sideslip_rad, -p.sideslip_limit), p.sideslip_limit)
+        deadband = p.deadband + p.deadband_fraction * abs(r_ref)
+        if speed_mps < p.min_speed:
+            active = False
+        elif self.active[0]:
+            active = abs(error) > p.exit_fraction * deadband or excess != 0.0
+        else:
+            active = abs(error) > deadband or excess != 0.0
+        self.active[0] = active
+        if not active:
+            self.yaw_moment_demand[0] = 0.0
+            self.oversteer[0] = False
+            return out
+        inertia = self._vehicle.yaw_inertia
+        moment = inertia * (p.yaw_rate_gain * error + p.sideslip_gain * excess)
+        moment = min(max(moment, -p.max_yaw_moment), p.max_yaw_moment)
+        self.yaw_moment_demand[0] = moment
+        oversteer = error * yaw_rate_rad_s < 0.0 or excess * moment > 0.0
+        self.oversteer[0] = oversteer
+        left = moment > 0.0
+        front, rear = (FL, RL) if left else (FR, RR)
+        needed = abs(moment)  # N m of yaw moment still to allocate
+        if not oversteer and not fault[rear]:
+            grip = float(wheel_friction[rear] * load_n[rear])  # N
+            force = min(needed / self._half_track[rear], grip)
+            out[rear] = force * self._radius / self._gain[rear]
+            needed -= force * self._half_track[rear]
+        corner = front if not fault[front] else rear
+        if needed > 0.0 and not fault[corner]:
+            out[corner] += needed / self._half_track[corner] * self._radius / self._gain[corner]
+        other = FR if left else FL
+        if p.release_share > 0.0 and not fault[other]:
+            force = abs(moment) / self._half_track[other]
+            out[other] = -p.release_share * force * self._radius / self._gain[other]
+        np.minimum(out, self._max_pressure, out=out)
+        return out
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        for array in (self.yaw_rate_reference, self.yaw_rate_error, self.yaw_moment_demand,
+                      self.active, self.oversteer, self.pressure_pa):
+            array[:] = 0

@@ -1,0 +1,225 @@
+"""State estimation from sensors: reference speed, wheel slip and acceleration, wheel loads, road
+friction and sideslip. Arrays (4,) in corner order FL FR RL RR; SI units.
+
+Reference speed: the fastest yaw-corrected wheel (the fastest rear wheel when not braking, the
+front wheels being driven; each wheel's rolling radius corrected for its estimated load), its
+slope bounded by the measured acceleration:
+
+    v_prev + (min(a_x, 0) - fall_margin) dt  <=  v_ref  <=  v_prev + (a_x + rise_margin) dt
+
+so that while all four wheels slip under ABS the reference follows the accelerometer and only
+drifts down slowly toward the wheels.
+
+Friction: each wheel's used friction from its torque balance, mu_i = (T_b + J omega_dot) / (R F_z),
+followed while the wheel is at its limit (ABS active), else relaxed toward the nominal value and
+bounded below by the utilisation.
+
+Sideslip: the lateral velocity integrated kinematically, v_y' = a_y - r v_x, pulled with time
+constant tau toward the linear single-track value v_y,m = l_r r - v_x m l_f a_y / (L C_r).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from stability.ecu_params import EstimationParams
+from stability.measurements import CORNER_FRONT, CORNER_SIDE, EcuVehicleData, Measurements
+
+
+class SpeedEstimator:
+    """Reference speed (m/s), wheel linear speeds (m/s), slip (1) and wheel acceleration (m/s^2)."""
+
+    def __init__(self, params: EstimationParams, vehicle: EcuVehicleData, *, dt: float) -> None:
+        self.params = params
+        self._dt = dt
+        self._radius_static = vehicle.rolling_radius
+        self._radius_per_load = vehicle.rolling_radius_per_load
+        self._mean_static_load = float(np.mean(vehicle.static_load))
+        self._yaw_offset = (CORNER_SIDE * vehicle.half_track).tolist()  # m; v = omega R + offset r
+        self._accel_blend = dt / (params.wheel_accel_filter_time + dt)
+        self.reference_speed = np.zeros(1)
+        self.wheel_speed_mps = np.zeros(4)  # yaw-corrected to the CG's longitudinal speed
+        self.slip = np.zeros(4)
+        self.wheel_accel_mps2 = np.zeros(4)
+        self._rolling = [0.0] * 4  # omega R of the previous sample, m/s
+        self._started = False
+
+    def update(self, meas: Measurements, *, load_n: np.ndarray, braking: bool,
+               oracle: bool) -> float:
+        """Advance one ECU sample (``load_n`` (4,) N: estimated wheel loads); returns the
+        reference speed in m/s. Plain floats over the four wheels (cheaper than numpy here)."""
+        p = self.params
+        omega = meas.wheel_speed_rad_s.tolist()
+        load = load_n.tolist()
+        yaw_rate = meas.yaw_rate_rad_s
+        previous_rolling = self._rolling
+        accel = self.wheel_accel_mps2.tolist()
+        rolling = [0.0] * 4
+        speed = [0.0] * 4
+        for i in range(4):
+            radius = self._radius_static + self._radius_per_load * (self._mean_static_load - load[i])
+            rolling[i] = omega[i] * radius  # omega R, m/s
+            if self._started:  # wheel acceleration: filtered difference of omega R
+                rate = (rolling[i] - previous_rolling[i]) / self._dt
+                accel[i] += (rate - accel[i]) * self._accel_blend
+            speed[i] = rolling[i] + self._yaw_offset[i] * yaw_rate
+        if oracle:
+            reference = meas.true_speed_long_mps
+        else:
+            rear = max(speed[2], speed[3])
+            candidate = max(speed[0], speed[1], rear) if braking else rear
+            if self._started:
+                previous = float(self.reference_speed[0])
+                low = previous + (min(meas.accel_long_mps2, 0.0) - p.speed_fall_margin) * self._dt
+                high = previous + (meas.accel_long_mps2 + p.speed_rise_margin) * self._dt
+                candidate = min(max(candidate, low), high)
+            reference = max(candidate, 0.0)
+        self._started = True
+        self._rolling = rolling
+        self.reference_speed[0] = reference
+        self.wheel_accel_mps2[:] = accel
+        self.wheel_speed_mps[:] = speed
+        scale = 1.0 / max(reference, p.low_speed)
+        self.slip[:] = [(v - reference) * scale for v in speed]
+        return reference
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        for array in (self.reference_speed, self.wheel_speed_mps, self.slip, self.wheel_accel_mps2):
+            array[:] = 0.0
+        self._rolling = [0.0] * 4
+        self._started = False
+
+
+class WheelLoadEstimator:
+    """Wheel loads (4,) in N from static loads and longitudinal / lateral load transfer.
+
+    Longitudinal: +- m a_x h / (2 L) per wheel (rear gains when accelerating); lateral: the axle's
+    share of m a_y h, split by static axle load, over its track (the left wheels gain for a_y < 0).
+    """
+
+    def __init__(self, vehicle: EcuVehicleData) -> None:
+        load = np.asarray(vehicle.static_load, dtype=float)
+        self._static = load
+        axle_share = np.array([load[:2].sum(), load[:2].sum(), load[2:].sum(), load[2:].sum()])
+        axle_share /= load.sum()
+        track = 2.0 * vehicle.half_track
+        mh = vehicle.mass * vehicle.cg_height
+        self._terms = tuple(zip(load.tolist(),
+                                (np.where(CORNER_FRONT, -1.0, 1.0) * mh / (2.0 * vehicle.wheelbase)).tolist(),
+                                (-CORNER_SIDE * axle_share * mh / track).tolist()))  # N, kg m
+        self.load_n = load.copy()
+
+    def update(self, accel_long_mps2: float, accel_lat_mps2: float) -> np.ndarray:
+        """Loads (4,) in N, each >= 0; returns a view."""
+        self.load_n[:] = [max(static + along * accel_long_mps2 + alat * accel_lat_mps2, 0.0)
+                          for static, along, alat in self._terms]
+        return self.load_n
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        self.load_n[:] = self._static
+
+
+class FrictionEstimator:
+    """Per-wheel road friction estimate (4,) and the vehicle's (1,), dimensionless."""
+
+    def __init__(self, params: EstimationParams, vehicle: EcuVehicleData, *, dt: float,
+                 gravity: float) -> None:
+        self.params = params
+        self._gain_list = [float(g) for g in vehicle.brake_torque_per_pa]  # N m/Pa
+        self._inertia_over_radius = vehicle.wheel_spin_inertia / vehicle.rolling_radius  # kg m
+        self._radius = vehicle.rolling_radius
+        self._gravity = gravity
+        self._filter = dt / (params.friction_filter_time + dt)
+        self._recover = dt / (params.friction_recovery_time + dt)
+        self.used = np.zeros(4)  # filtered utilisation of each wheel
+        self.friction = np.full(4, params.friction_nominal)
+        self.vehicle_friction = np.full(1, params.friction_nominal)
+
+    def update(self, meas: Measurements, *, wheel_accel_mps2: np.ndarray, load_n: np.ndarray,
+               at_limit: np.ndarray, oracle: bool) -> np.ndarray:
+        """Advance one sample; at_limit (4,) bool marks wheels held at their friction limit.
+
+        Plain floats over the four wheels: a dozen short numpy calls cost more than the loop.
+        """
+        p = self.params
+        if oracle:
+            self.friction[:] = meas.true_mu
+            self.vehicle_friction[0] = float(meas.true_mu.mean())
+            return self.friction
+        accel = wheel_accel_mps2.tolist()
+        pressure = meas.pressure_pa.tolist()
+        load = load_n.tolist()
+        limit = at_limit.tolist()
+        used = self.used.tolist()
+        friction = self.friction.tolist()
+        gain = self._gain_list
+        for i in range(4):
+            # used friction: (T_b + J omega_dot) / (R F_z), omega_dot = wheel_accel / R; a lifted
+            # wheel (no load) uses none
+            torque = gain[i] * pressure[i] + self._inertia_over_radius * accel[i]
+            raw = torque / (self._radius * load[i]) if load[i] > 0.0 else 0.0
+            raw = min(max(raw, 0.0), p.friction_max)
+            used[i] += (raw - used[i]) * self._filter
+            if limit[i]:  # at the limit: follow the utilisation
+                mu = used[i]
+            else:  # otherwise relax to nominal, bounded below by the utilisation
+                mu = max(friction[i] + (p.friction_nominal - friction[i]) * self._recover, used[i])
+            friction[i] = max(mu, p.friction_min)
+        self.used[:] = used
+        self.friction[:] = friction
+        overall = math.hypot(meas.accel_long_mps2, meas.accel_lat_mps2) / self._gravity
+        self.vehicle_friction[0] = max(0.25 * sum(friction), overall)
+        return self.friction
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        self.used[:] = 0.0
+        self.friction[:] = self.params.friction_nominal
+        self.vehicle_friction[:] = self.params.friction_nominal
+
+
+class SideslipEstimator:
+    """Vehicle sideslip angle beta (rad) at the CG."""
+
+    def __init__(self, params: EstimationParams, vehicle: EcuVehicleData, *, dt: float) -> None:
+        self.params = params
+        self._dt = dt
+        self._rear_arm = vehicle.cg_to_rear_axle
+        self._rear_compliance = (vehicle.mass * vehicle.cg_to_front_axle
+                                 / (vehicle.wheelbase * vehicle.cornering_stiffness_rear))  # s^2/m
+        self._pull = 1.0 / params.sideslip_correction_time
+        self.lateral_velocity = np.zeros(1)
+        self.sideslip = np.zeros(1)
+
+    def model_lateral_velocity(self, speed_mps: float, yaw_rate_rad_s: float,
+                               accel_lat_mps2: float) -> float:
+        """Single-track lateral velocity at the CG in m/s for the measured yaw rate and a_y."""
+        return self._rear_arm * yaw_rate_rad_s - speed_mps * self._rear_compliance * accel_lat_mps2
+
+    def update(self, meas: Measurements, *, speed_mps: float, oracle: bool) -> float:
+        """Advance one sample; returns beta in rad."""
+        if oracle:
+            self.sideslip[0] = meas.true_sideslip_rad
+            self.lateral_velocity[0] = speed_mps * math.tan(meas.true_sideslip_rad)
+            return meas.true_sideslip_rad
+        if speed_mps < self.params.sideslip_min_speed:
+            self.lateral_velocity[0] = 0.0
+            self.sideslip[0] = 0.0
+            return 0.0
+        r, ay = meas.yaw_rate_rad_s, meas.accel_lat_mps2
+        vy = float(self.lateral_velocity[0])
+        model = self.model_lateral_velocity(speed_mps, r, ay)
+        vy += (ay - r * speed_mps - (vy - model) * self._pull) * self._dt
+        self.lateral_velocity[0] = vy
+        beta = math.atan2(vy, speed_mps)
+        self.sideslip[0] = beta
+        return beta
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        self.lateral_velocity[:] = 0.0
+        self.sideslip[:] = 0.0

@@ -1,0 +1,187 @@
+"""The ECU's top level: sensors and driver demand in, four pressure setpoints out.
+
+One :meth:`Supervisor.step` per ECU sample (``EcuParams.sample_time``):
+
+    estimation (loads, reference speed, slip, wheel acceleration, friction, sideslip)
+    -> base brake (pedal with EBD) -> degraded mode (faulted corners)
+    -> ESC (adds single-wheel pressure) -> ABS (limits each wheel's request to what its slip
+    allows) -> split-mu (GMA, select-low) -> reference-speed probe -> arbitration (clip, who
+    decided)
+
+``abs = "off"`` and ``esc = "off"`` leave the pedal demand distributed with the fixed front/rear
+split (and EBD when on). Every decision is visible in :meth:`signals` (the same arrays each call).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from stability.abs_rule import RuleAbs
+from stability.abs_slip import SlipAbs
+from stability.arbitration import Arbitration
+from stability.brake_distribution import BrakeDistribution
+from stability.degraded import DegradedMode
+from stability.ecu_params import EcuParams
+from stability.esc import YawControl
+from stability.estimation import (FrictionEstimator, SideslipEstimator, SpeedEstimator,
+                                  WheelLoadEstimator)
+from stability.measurements import DriverDemand, EcuVehicleData, Measurements
+from stability.speed_probe import SpeedProbe
+from stability.split_mu import SplitMuHandling
+
+
+class Supervisor:
+    """The ECU. ``step(measurements, demand) -> setpoints_pa (4,)`` at the ECU rate."""
+
+    def __init__(self, params: EcuParams, vehicle: EcuVehicleData) -> None:
+        self.params = params
+        self.vehicle = vehicle
+        dt = params.sample_time
+        threshold = params.distribution.braking_threshold
+        est = params.estimation
+        self.loads = WheelLoadEstimator(vehicle)
+        self.speed = SpeedEstimator(est, vehicle, dt=dt)
+        self.friction = FrictionEstimator(est, vehicle, dt=dt, gravity=params.gravity)
+        self.sideslip = SideslipEstimator(est, vehicle, dt=dt)
+        self.distribution = BrakeDistribution(params.distribution, vehicle, ebd=params.ebd,
+                                              gravity=params.gravity)
+        self.degraded = DegradedMode(params.degraded, vehicle)
+        self.yaw_control = YawControl(params.yaw_control, vehicle, dt=dt, gravity=params.gravity,
+                                      max_pressure=params.max_pressure)
+        self.rule_abs = RuleAbs(params.abs_rule, params.antilock, dt=dt,
+                                braking_threshold=threshold)
+        self.slip_abs = SlipAbs(params.abs_slip, params.antilock, vehicle, dt=dt,
+                                braking_threshold=threshold)
+        self.split_mu = SplitMuHandling(params.antilock, dt=dt, braking_threshold=threshold)
+        self.speed_probe = SpeedProbe(params.speed_probe, dt=dt, min_speed=params.antilock.min_speed,
+                                      braking_threshold=threshold)
+        self.arbitration = Arbitration(max_pressure=params.max_pressure)
+        self._no_esc = np.zeros(4)
+        self._command = np.zeros(4)
+        self._at_limit = np.zeros(4, dtype=bool)  # wheels held at their friction limit
+        self._limited = np.zeros(4, dtype=bool)  # command lowered after ABS (GMA, select-low)
+        self._abs_active = {"rule": self.rule_abs.active, "slip": self.slip_abs.active,
+                            "off": np.zeros(4, dtype=bool)}[params.abs]
+        self._braking = False
+        self._signals: dict[str, np.ndarray] = {
+            "setpoint_pa": self.arbitration.setpoint_pa,
+            "request_pa": self.arbitration.request_pa,
+            "source": self.arbitration.source,
+            "base_pressure_pa": self.distribution.pressure_pa,
+            "ebd_rear_ratio": self.distribution.rear_ratio,
+            "ebd_limiting": self.distribution.ebd_limiting,
+            "ebd_expected_decel_mps2": self.distribution.expected_decel_mps2,
+            "reference_speed_mps": self.speed.reference_speed,
+            "wheel_speed_mps": self.speed.wheel_speed_mps,
+            "slip": self.speed.slip,
+            "wheel_accel_mps2": self.speed.wheel_accel_mps2,
+            "wheel_load_n": self.loads.load_n,
+            "friction": self.friction.friction,
+            "at_friction_limit": self._at_limit,
+            "vehicle_friction": self.friction.vehicle_friction,
+            "sideslip_rad": self.sideslip.sideslip,
+            "abs_active": self._abs_active,
+            "abs_target_slip": self.slip_abs.target_slip,
+            "abs_phase": self.rule_abs.phase,
+            "abs_slip_threshold": self.rule_abs.slip_threshold,
+            "speed_probe": self.speed_probe.probing,
+            "gma_active": self.split_mu.gma_active,
+            "gma_limiting": self.split_mu.gma_limiting,
+            "gma_allowed_difference_pa": self.split_mu.allowed_difference_pa,
+            "select_low": self.split_mu.select_low,
+            "yaw_rate_reference_rad_s": self.yaw_control.yaw_rate_reference,
+            "yaw_rate_error_rad_s": self.yaw_control.yaw_rate_error,
+            "yaw_moment_demand_nm": self.yaw_control.yaw_moment_demand,
+            "esc_active": self.yaw_control.active,
+            "esc_oversteer": self.yaw_control.oversteer,
+            "esc_pressure_pa": self.yaw_control.pressure_pa,
+            "degraded": self.degraded.degraded,
+            "degraded_pressure_pa": self.degraded.pressure_pa,
+            "asymmetric_moment_nm": self.degraded.asymmetric_moment,
+        }
+
+    def step(self, measurements: Measurements, demand: DriverDemand) -> np.ndarray:
+        """Pressure setpoints (4,) in Pa, FL FR RL RR; returns a view (copy it to keep it)."""
+        params = self.params
+        meas = measurements
+        oracle = params.oracle
+        pedal = max(demand.brake_pressure_pa, 0.0)
+        braking = self._braking or pedal >= params.distribution.braking_threshold
+        load = self.loads.update(meas.accel_long_mps2, meas.accel_lat_mps2)
+        speed = self.speed.update(meas, load_n=load, braking=braking, oracle=oracle)
+        if params.abs != "off":
+            self.speed_probe.schedule(abs_active=self._abs_active,
+                                      command_pa=self.arbitration.setpoint_pa, speed_mps=speed,
+                                      fault=meas.actuator_fault, esc_pa=self.yaw_control.pressure_pa)
+        probing = self.speed_probe.probing
+        self._mark_at_limit(probing)
+        friction = self.friction.update(meas, wheel_accel_mps2=self.speed.wheel_accel_mps2,
+                                        load_n=load, at_limit=self._at_limit, oracle=oracle)
+        vehicle_friction = float(self.friction.vehicle_friction[0])
+        beta = self.sideslip.update(meas, speed_mps=speed, oracle=oracle)
+        base = self.distribution.update(pedal, measured_decel_mps2=max(-meas.accel_long_mps2, 0.0),
+                                        friction=vehicle_friction)
+        base = self.degraded.update(base, fault=meas.actuator_fault, measured_pa=meas.pressure_pa,
+                                    friction=friction, load_n=load)
+        if params.esc == "on":
+            esc = self.yaw_control.update(
+                speed_mps=speed, yaw_rate_rad_s=meas.yaw_rate_rad_s,
+                steer_wheel_angle_rad=meas.steer_wheel_angle_rad, sideslip_rad=beta,
+                friction=vehicle_friction, wheel_friction=friction, load_n=load,
+                fault=meas.actuator_fault)
+        else:
+            self.yaw_control.update_reference(speed, meas.steer_wheel_angle_rad, vehicle_friction)
+            esc = self._no_esc
+        request = self.arbitration.request(base, esc)
+        if params.abs == "rule":
+            abs_command = self.rule_abs.update(
+                request, measured_pa=meas.pressure_pa, slip=self.speed.slip,
+                wheel_accel_mps2=self.speed.wheel_accel_mps2, friction=friction, speed_mps=speed)
+        elif params.abs == "slip":
+            abs_command = self.slip_abs.update(
+                request, measured_pa=meas.pressure_pa, slip=self.speed.slip, friction=friction,
+                load_n=load, speed_mps=speed, hold=probing, limited=self._limited,
+                wheel_accel_mps2=self.speed.wheel_accel_mps2, accel_mps2=meas.accel_long_mps2)
+        else:
+            abs_command = request
+        command = self._command
+        np.copyto(command, abs_command)
+        if params.abs != "off":
+            self.split_mu.update(command, request_pa=request, active=self._abs_active, esc_pa=esc)
+            np.less(command, abs_command, out=self._limited)
+            self.speed_probe.apply(command)
+        setpoint = self.arbitration.settle(
+            command, abs_command_pa=abs_command, abs_active=self._abs_active, probing=probing,
+            esc_pa=esc, degraded=self.degraded.degraded,
+            ebd_limiting=bool(self.distribution.ebd_limiting[0]))
+        threshold = params.distribution.braking_threshold
+        self._braking = bool(setpoint[0] >= threshold or setpoint[1] >= threshold
+                             or setpoint[2] >= threshold or setpoint[3] >= threshold)
+        return setpoint
+
+    def _mark_at_limit(self, probing: np.ndarray) -> None:
+        """Wheels whose used friction is their road friction: in ABS, not on a probe, and
+        slipping beyond ``limit_slip_fraction`` of the ABS target or slip threshold (last
+        sample's)."""
+        fraction = self.params.estimation.limit_slip_fraction
+        if self.params.abs == "slip":
+            limit = (fraction * s for s in self.slip_abs.target_slip.tolist())
+        else:
+            limit = (-fraction * s for s in self.rule_abs.slip_threshold.tolist())
+        self._at_limit[:] = [s <= lim and active and not probe for s, lim, active, probe in
+                             zip(self.speed.slip.tolist(), limit, self._abs_active.tolist(),
+                                 probing.tolist())]
+
+    def signals(self) -> dict[str, np.ndarray]:
+        """Internal state for logging: name -> array (the same arrays on every call)."""
+        return self._signals
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        for part in (self.loads, self.speed, self.friction, self.sideslip, self.distribution,
+                     self.degraded, self.yaw_control, self.rule_abs, self.slip_abs, self.split_mu,
+                     self.speed_probe, self.arbitration):
+            part.reset()
+        self._command[:] = 0.0
+        self._limited[:] = False
+        self._braking = False

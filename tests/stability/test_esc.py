@@ -1,0 +1,116 @@
+"""ESC: yaw-rate reference, deadband, allocation sign per oversteer / understeer."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stability.esc import FL, FR, RL, RR, YawControl
+
+G = 9.80665
+DT = 5e-3
+
+
+def _esc(params, vehicle, **lag):
+    return YawControl(params.yaw_control, vehicle, dt=DT, gravity=G, max_pressure=params.max_pressure)
+
+
+def _step(esc, vehicle, *, r, r_ref_target, speed=20.0, friction=1.0, fault=(False,) * 4, settle=True):
+    """Run the ESC with a steady steer whose linear reference is r_ref_target."""
+    v = vehicle
+    delta = r_ref_target * (v.wheelbase + v.understeer_gradient * speed**2) / speed
+    steer = delta * v.steering_ratio
+    n = 400 if settle else 1
+    for _ in range(n):
+        out = esc.update(speed_mps=speed, yaw_rate_rad_s=r, steer_wheel_angle_rad=steer, sideslip_rad=0.0,
+                         friction=friction, wheel_friction=np.ones(4), load_n=np.full(4, 4000.0),
+                         fault=np.array(fault))
+    return out
+
+
+def test_reference_is_the_single_track_model_bounded_by_friction(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    v, L, K = 20.0, vehicle_data.wheelbase, vehicle_data.understeer_gradient
+    steer = 0.5
+    delta = steer / vehicle_data.steering_ratio
+    assert esc.steady_reference(v, steer, 1.0) == pytest.approx(v * delta / (L + K * v * v))
+    bound = default_params.yaw_control.friction_bound_factor * 0.3 * G / v
+    assert esc.steady_reference(v, 5.0, 0.3) == pytest.approx(bound)
+    assert esc.steady_reference(v, -5.0, 0.3) == pytest.approx(-bound)
+
+
+def test_oversteer_in_a_left_turn_brakes_the_outer_front(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    out = _step(esc, vehicle_data, r=0.5, r_ref_target=0.3)
+    assert esc.active[0] and esc.oversteer[0]
+    assert esc.yaw_moment_demand[0] < 0  # clockwise
+    assert out[FR] > 0 and out[RL] == 0 and out[RR] == 0 and out[FL] <= 0
+    # the pressure makes the demanded moment: F (t/2) = |M|
+    force = out[FR] * vehicle_data.brake_torque_per_pa[FR] / vehicle_data.rolling_radius
+    assert force * vehicle_data.track_front / 2 == pytest.approx(abs(esc.yaw_moment_demand[0]))
+
+
+def test_understeer_in_a_left_turn_brakes_the_inner_rear_then_the_inner_front(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    out = _step(esc, vehicle_data, r=0.2, r_ref_target=0.3)
+    assert esc.active[0] and not esc.oversteer[0] and esc.yaw_moment_demand[0] > 0
+    assert out[RL] > 0 and out[FL] == 0 and out[RR] == 0  # small demand: rear only
+    out = _step(esc, vehicle_data, r=0.0, r_ref_target=0.3)  # large demand: rear saturates
+    grip_force = 1.0 * 4000.0
+    rear_force = out[RL] * vehicle_data.brake_torque_per_pa[RL] / vehicle_data.rolling_radius
+    assert rear_force == pytest.approx(grip_force)
+    assert out[FL] > 0 and out[RR] == 0
+
+
+def test_mirrored_turn_mirrors_the_allocation(default_params, vehicle_data):
+    left = _step(_esc(default_params, vehicle_data), vehicle_data, r=0.5, r_ref_target=0.3)
+    right = _step(_esc(default_params, vehicle_data), vehicle_data, r=-0.5, r_ref_target=-0.3)
+    np.testing.assert_allclose(right, left[[1, 0, 3, 2]])
+
+
+def test_deadband_and_speed_window(default_params, vehicle_data):
+    p = default_params.yaw_control
+    esc = _esc(default_params, vehicle_data)
+    small = 0.5 * (p.deadband + p.deadband_fraction * 0.3)
+    out = _step(esc, vehicle_data, r=0.3 - small, r_ref_target=0.3)
+    assert not esc.active[0] and not out.any()
+    esc = _esc(default_params, vehicle_data)
+    out = _step(esc, vehicle_data, r=0.5, r_ref_target=0.3, speed=0.9 * p.min_speed)
+    assert not esc.active[0] and not out.any()
+
+
+def test_a_faulted_wheel_is_replaced_by_the_other_wheel_of_its_side(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    out = _step(esc, vehicle_data, r=0.5, r_ref_target=0.3, fault=(False, True, False, False))
+    assert out[FR] == 0 and out[RR] > 0
+
+
+def test_reference_lag_is_first_order(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    tau = default_params.yaw_control.reference_lag_time
+    steady = esc.steady_reference(20.0, 0.5, 1.0)
+    n = int(round(tau / DT))
+    for _ in range(n):
+        r_ref = esc.update_reference(20.0, 0.5, 1.0)
+    assert r_ref == pytest.approx(steady * (1 - (1 - DT / (tau + DT)) ** n), rel=1e-12)
+    assert r_ref == pytest.approx(steady * (1 - math.exp(-1)), rel=0.02)
+
+
+def test_sideslip_beyond_its_bound_calls_for_an_oversteer_correction(default_params, vehicle_data):
+    p = default_params.yaw_control
+    esc = _esc(default_params, vehicle_data)
+    beta = -(p.sideslip_limit + 0.02)  # rear sliding out to the right in a left turn
+    out = esc.update(speed_mps=20.0, yaw_rate_rad_s=0.3, steer_wheel_angle_rad=0.0, sideslip_rad=beta,
+                     friction=1.0, wheel_friction=np.ones(4), load_n=np.full(4, 4000.0),
+                     fault=np.zeros(4, bool))
+    assert esc.active[0] and esc.oversteer[0] and esc.yaw_moment_demand[0] < 0
+    assert out[FR] > 0  # the outer front wheel brakes
+
+
+def test_the_other_front_wheel_releases_while_the_driver_brakes(default_params, vehicle_data):
+    esc = _esc(default_params, vehicle_data)
+    out = _step(esc, vehicle_data, r=0.5, r_ref_target=0.3)
+    share = default_params.yaw_control.release_share
+    force = abs(esc.yaw_moment_demand[0]) / (vehicle_data.track_front / 2)
+    expected = -share * force * vehicle_data.rolling_radius / vehicle_data.brake_torque_per_pa[FL]
+    assert out[FL] == pytest.approx(expected)

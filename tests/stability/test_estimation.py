@@ -1,0 +1,107 @@
+"""Reference speed, slip and wheel acceleration on synthetic signals with known answers."""
+
+import math
+
+import numpy as np
+import pytest
+
+from stability.estimation import SpeedEstimator
+from stability.measurements import Measurements
+
+DT = 5e-3
+
+
+def _mean_load(vehicle):
+    """Every wheel at the mean static load: the rolling radius is its nominal value."""
+    return np.full(4, np.mean(vehicle.static_load))
+
+
+def _estimator(params, vehicle_data):
+    return SpeedEstimator(params.estimation, vehicle_data, dt=DT)
+
+
+def test_reference_speed_through_a_simulated_abs_cycle(default_params, vehicle_data):
+    """All four wheels cycle between free rolling and 22 % slip (staggered, 2 Hz, as valve ABS
+    cycles them); the car decelerates at 9 m/s^2."""
+    est = _estimator(default_params, vehicle_data)
+    R = vehicle_data.rolling_radius
+    meas = Measurements()
+    v0, decel = 30.0, 9.0
+    phase = np.array([0.0, 0.5, 1.0, 1.5])
+    worst = 0.0
+    for k in range(int(2.5 / DT)):
+        t = k * DT
+        v = v0 - decel * t
+        slip = 0.22 * np.abs(np.sin(2 * math.pi * 2.0 * t + phase))
+        meas.wheel_speed_rad_s[:] = (1 - slip) * v / R
+        meas.accel_long_mps2 = -decel
+        v_ref = est.update(meas, load_n=_mean_load(vehicle_data), braking=True, oracle=False)
+        worst = max(worst, abs(v_ref - v) / v)
+    assert worst < 0.03
+
+
+def test_reference_drifts_at_most_by_the_fall_margin_when_every_wheel_slips(default_params, vehicle_data):
+    est = _estimator(default_params, vehicle_data)
+    R = vehicle_data.rolling_radius
+    meas = Measurements()
+    v0, decel = 30.0, 9.0
+    meas.wheel_speed_rad_s[:] = v0 / R
+    est.update(meas, load_n=_mean_load(vehicle_data), braking=True, oracle=False)
+    margin = default_params.estimation.speed_fall_margin
+    for k in range(1, int(2.0 / DT) + 1):
+        t = k * DT
+        v = v0 - decel * t
+        meas.wheel_speed_rad_s[:] = 0.85 * v / R  # every wheel at 15 % slip
+        meas.accel_long_mps2 = -decel
+        v_ref = est.update(meas, load_n=_mean_load(vehicle_data), braking=True, oracle=False)
+        # closed form: v_ref = v0 - (decel + margin) t while the wheels stay below it
+        assert v_ref == pytest.approx(v - margin * t, abs=1e-9)
+    assert est.slip[0] == pytest.approx((0.85 * v - v_ref) / v_ref)
+
+
+def test_slip_and_wheel_acceleration_closed_form(default_params, vehicle_data):
+    est = _estimator(default_params, vehicle_data)
+    R = vehicle_data.rolling_radius
+    meas = Measurements()
+    decel = 6.0
+    for k in range(int(0.5 / DT)):
+        v = 25.0 - decel * k * DT
+        meas.wheel_speed_rad_s[:] = [v / R, v / R, 0.9 * v / R, 0.9 * v / R]
+        meas.accel_long_mps2 = -decel
+        est.update(meas, load_n=_mean_load(vehicle_data), braking=True, oracle=False)
+    np.testing.assert_allclose(est.slip, [0.0, 0.0, -0.1, -0.1], atol=1e-9)
+    # circumferential deceleration of a wheel at constant slip: (1 + slip) * a
+    np.testing.assert_allclose(est.wheel_accel_mps2, [-6.0, -6.0, -5.4, -5.4], rtol=1e-6)
+
+
+def test_yaw_rate_correction_makes_all_wheels_read_the_cg_speed(default_params, vehicle_data):
+    est = _estimator(default_params, vehicle_data)
+    R = vehicle_data.rolling_radius
+    v, r = 20.0, 0.4
+    meas = Measurements(yaw_rate_rad_s=r)
+    half = vehicle_data.half_track
+    meas.wheel_speed_rad_s[:] = (v - np.array([1, -1, 1, -1]) * half * r) / R  # inner wheels slower
+    est.update(meas, load_n=_mean_load(vehicle_data), braking=False, oracle=False)
+    np.testing.assert_allclose(est.wheel_speed_mps, v, rtol=1e-12)
+    assert est.reference_speed[0] == pytest.approx(v)
+
+
+def test_oracle_mode_takes_the_true_speed(default_params, vehicle_data):
+    est = _estimator(default_params, vehicle_data)
+    meas = Measurements(true_speed_long_mps=17.0)
+    meas.wheel_speed_rad_s[:] = 1.0
+    assert est.update(meas, load_n=_mean_load(vehicle_data), braking=True, oracle=True) == 17.0
+
+
+def test_rolling_radius_follows_the_wheel_load(default_params, vehicle_data):
+    import dataclasses
+    per_load = 1.3e-6  # m/N: rolling-radius factor 0.333 / vertical stiffness 250 kN/m
+    vehicle = dataclasses.replace(vehicle_data, rolling_radius_per_load=per_load)
+    est = SpeedEstimator(default_params.estimation, vehicle, dt=DT)
+    mean = float(np.mean(vehicle.static_load))
+    load = mean + np.array([2000.0, 2000.0, -2000.0, -2000.0])  # braking: front loaded
+    radius = vehicle.rolling_radius - per_load * (load - mean)
+    meas = Measurements()
+    meas.wheel_speed_rad_s[:] = 20.0 / radius  # every wheel rolls free at 20 m/s
+    est.update(meas, load_n=load, braking=True, oracle=False)
+    np.testing.assert_allclose(est.wheel_speed_mps, 20.0, rtol=1e-12)
