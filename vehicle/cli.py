@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import sys
 
+from vehicle import commands as vehicle_commands
 from wheelbrake.cli import UsageError, add_actuator_commands
 from wheelbrake.errors import SimulationError
 from wheelbrake.parameters import ParameterError
@@ -21,12 +22,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     subparsers = parser.add_subparsers(dest="command", required=True)
     add_actuator_commands(subparsers)
-    try:
-        from vehicle import commands as vehicle_commands
-    except ImportError:
-        vehicle_commands = None
-    if vehicle_commands is not None:
-        vehicle_commands.register(subparsers)
+    vehicle_commands.register(subparsers)
     return parser
 
 

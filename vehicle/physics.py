@@ -27,11 +27,15 @@ buffers), and this module's constants and state live in one packed vector each.
 
 from __future__ import annotations
 
+import ctypes
+import glob
 import math
+import os
 
 import mujoco
 import numba
 import numpy as np
+from llvmlite import ir
 from numba import njit, types
 from numba.extending import intrinsic
 
@@ -52,13 +56,18 @@ _ADDRESS_FIELDS = (
     ("data", "qfrc_applied"), ("data", "xfrc_applied"), ("data", "ctrl"),
 )
 _XPOS, _XMAT, _XQUAT, _CVEL, _SUBTREE_COM, _QPOS, _QVEL, _DAMPING, _FRICTIONLOSS, _QFRC, _XFRC, _CTRL = range(12)
+# then: mjModel*, mjData*, MuJoCo's mj_step1 and mj_step2, and the first warning counter (int32)
+_MODEL, _DATA, _MJ_STEP1, _MJ_STEP2, _WARNINGS = range(12, 17)
+_ADDRESS_SIZE = 17
 
 # integer layout: sizes and indices into MuJoCo's arrays
 _NBODY, _NQ, _NV, _NU, _CHASSIS, _CTRL_LEFT, _CTRL_RIGHT = range(7)
 _WHEEL_BODY, _HUB_BODY, _SPIN_DOF, _SPIN_QPOS, _STEER_QPOS = 7, 11, 15, 19, 23
 # where the road table and the surface table sit in the constant vector, and their row counts
 _ROAD_START, _ROAD_ROWS, _SURFACE_START, _SURFACE_ROWS = 25, 26, 27, 28
-_LAYOUT_SIZE = 29
+# MuJoCo's warning counters: how many, and the distance between two of them in int32 units
+_N_WARNINGS, _WARNING_STRIDE = 29, 30
+_LAYOUT_SIZE = 31
 
 # constant vector: scalar parameters, the Magic Formula coefficients from _COEFFICIENTS on, then the
 # road table (P, 6) and the surface table (S, 8), flattened
@@ -88,6 +97,37 @@ def _float_pointer(typingctx, address):
         return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.float64)))
 
     return signature, codegen
+
+
+@intrinsic
+def _int32_pointer(typingctx, address):
+    """An int64 address as an int32 pointer (for MuJoCo's warning counters)."""
+    signature = types.CPointer(types.int32)(types.int64)
+
+    def codegen(context, builder, sig, args):
+        return builder.inttoptr(args[0], context.get_value_type(types.CPointer(types.int32)))
+
+    return signature, codegen
+
+
+@intrinsic
+def _call_mujoco(typingctx, function, model, data):
+    """Call the MuJoCo function at address ``function``, ``void f(const mjModel*, mjData*)``."""
+    signature = types.void(types.int64, types.int64, types.int64)
+
+    def codegen(context, builder, sig, args):
+        pointer = ir.IntType(8).as_pointer()
+        callee = builder.inttoptr(args[0], ir.FunctionType(ir.VoidType(), [pointer, pointer]).as_pointer())
+        builder.call(callee, [builder.inttoptr(args[1], pointer), builder.inttoptr(args[2], pointer)])
+        return context.get_dummy_value()
+
+    return signature, codegen
+
+
+def _mujoco_function_address(name: str) -> int:
+    """Address of one of MuJoCo's C functions in the shared library the Python bindings load."""
+    (library,) = glob.glob(os.path.join(os.path.dirname(mujoco.__file__), "libmujoco.so.*"))
+    return ctypes.cast(getattr(ctypes.CDLL(library), name), ctypes.c_void_p).value
 
 
 @njit(cache=True, inline="always")
@@ -225,12 +265,13 @@ def _tire_forces(address, layout, drive, prm, state):
 
 
 @njit(cache=True)
-def _read_state(address, layout, warning_number, prm, state):
+def _read_state(address, layout, prm, state):
     """Chassis and wheel state at the end of the step into the state vector; a status code."""
     corner = state[:4 * _CORNER_SIZE].reshape((4, _CORNER_SIZE))
     vehicle = state[4 * _CORNER_SIZE:]
-    for j in range(warning_number.shape[0]):
-        if warning_number[j] > 0:
+    warnings = _int32_pointer(address[_WARNINGS])
+    for j in range(layout[_N_WARNINGS]):
+        if warnings[j * layout[_WARNING_STRIDE]] > 0:
             return _WARNING + j
     nq, nv = layout[_NQ], layout[_NV]
     qpos = _view(address, _QPOS, nq, 1)
@@ -283,6 +324,30 @@ def _read_state(address, layout, warning_number, prm, state):
         if abs(omega) > prm[_MAX_WHEEL]:
             status = _WHEEL_TOO_FAST
     return status
+
+
+@njit(cache=True)
+def _step(address, layout, prm, state, brake, drive, steer_state, steer_geometry, steer_demand):
+    """One physics step in one call: brakes and steering, mj_step1, tire forces, mj_step2, state.
+
+    Returns a status code; on an error the step stops where it was found (before mj_step1 for bad
+    inputs, before mj_step2 for a bad tire force)."""
+    status = _pre_step(address, layout, brake, drive, steer_state, steer_geometry, steer_demand, prm[_DT])
+    if status != _OK:
+        return status
+    _call_mujoco(address[_MJ_STEP1], address[_MODEL], address[_DATA])
+    status = _tire_forces(address, layout, drive, prm, state)
+    if status != _OK:
+        return status
+    _call_mujoco(address[_MJ_STEP2], address[_MODEL], address[_DATA])
+    return _read_state(address, layout, prm, state)
+
+
+#: VehiclePhysics's state arrays (views of its state vector)
+_STATE_ARRAYS = ("slip_ratio", "slip_angle_rad", "normal_load_n", "mu", "rolling_radius_m", "tire_force_n",
+                 "contact_point_m", "wheel_pos_m", "wheel_quat", "wheel_speed_rad_s", "wheel_angle_rad",
+                 "road_wheel_angle_rad", "surface_index", "position_m", "body_quat", "velocity_body_mps",
+                 "accel_body_mps2")
 
 
 def _name_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
@@ -347,10 +412,17 @@ class VehiclePhysics:
             array = getattr(owners[owner], name)
             if array.dtype != np.float64 or not array.flags.c_contiguous:
                 raise TypeError(f"MuJoCo's {owner}.{name} is not a contiguous float64 array")
+        warnings = self.data.warning.number  # a strided view of MuJoCo's warning counters
+        if warnings.dtype != np.int32 or warnings.strides[0] % warnings.itemsize:
+            raise TypeError("MuJoCo's data.warning.number is not an int32 array")
+        layout[_N_WARNINGS] = warnings.shape[0]
+        layout[_WARNING_STRIDE] = warnings.strides[0] // warnings.itemsize
         self._address = np.array(
-            [getattr(owners[owner], name).ctypes.data for owner, name in _ADDRESS_FIELDS], dtype=np.int64
+            [getattr(owners[owner], name).ctypes.data for owner, name in _ADDRESS_FIELDS]
+            + [self.model._address, self.data._address, _mujoco_function_address("mj_step1"),
+               _mujoco_function_address("mj_step2"), warnings.ctypes.data],
+            dtype=np.int64,
         )
-        self._warning_number = self.data.warning.number  # live view of MuJoCo's warning counters
 
         tire, limits = params.tire, params.limits
         scalars = np.zeros(_COEFFICIENTS)
@@ -397,15 +469,21 @@ class VehiclePhysics:
         self.body_quat = v[_QUAT:_QUAT + 4]
         self.velocity_body_mps = v[_VEL:_VEL + 3]
         self.accel_body_mps2 = v[_ACC:_ACC + 3]
-        for name in ("slip_ratio", "slip_angle_rad", "normal_load_n", "mu", "rolling_radius_m", "tire_force_n",
-                     "contact_point_m", "wheel_pos_m", "wheel_quat", "wheel_speed_rad_s", "wheel_angle_rad",
-                     "road_wheel_angle_rad", "surface_index", "position_m", "body_quat", "velocity_body_mps",
-                     "accel_body_mps2"):
+        for name in _STATE_ARRAYS:
             getattr(self, name).flags.writeable = False
-        self.time = 0.0
+        self._views = {name: getattr(self, name) for name in _STATE_ARRAYS}
+        for name, index in (("speed_mps", _SPEED), ("yaw_rad", _YAW), ("yaw_rate_rad_s", _YAW_RATE),
+                            ("sideslip_rad", _SIDESLIP)):
+            self._views[name] = v[index:index + 1].reshape(())
+        self._steer_state, self._steer_geometry = self.steering.state, self.steering.geometry
         self.reset(speed_mps=0.0)
 
     # --- scalar state -------------------------------------------------------------------------------
+    @property
+    def time(self) -> float:
+        """Simulated time (s) of the state."""
+        return float(self.data.time)
+
     @property
     def yaw_rad(self) -> float:
         """Heading (rad), positive counter-clockwise from the world x axis."""
@@ -430,6 +508,11 @@ class VehiclePhysics:
     def steer_wheel_angle_rad(self) -> float:
         """Steering-wheel angle after the steering's rate limit (rad, positive left)."""
         return self.steering.wheel_angle_rad
+
+    def state_views(self) -> dict[str, np.ndarray]:
+        """Name -> read-only view of the state vector, refreshed in place each step: the state arrays and
+        the scalars speed_mps, yaw_rad, yaw_rate_rad_s, sideslip_rad as 0-d views (for recording by copy)."""
+        return self._views
 
     def brake_gain(self, corner: int) -> float:
         """Brake torque per caliper pressure 2 mu_pad A_cal r_eff (N m/Pa) of one corner (0..3)."""
@@ -495,29 +578,16 @@ class VehiclePhysics:
         mujoco.mj_forward(m, d)
         self._vehicle[_VEL_PREV:_VEL_PREV + 3] = d.qvel[0:3]
         self._check(_tire_forces(self._address, self._layout, self._drive, self._prm, self._state))
-        self._check(_read_state(self._address, self._layout, self._warning_number, self._prm, self._state))
-        self.time = float(d.time)
+        self._check(_read_state(self._address, self._layout, self._prm, self._state))
 
     # --- stepping -----------------------------------------------------------------------------------
     def step(self, *, brake_torque_nm: np.ndarray, drive_torque_nm: np.ndarray, steer_wheel_angle_rad: float) -> None:
         """Advance one dt: brake torques (4,) N m >= 0 and drive torques (4,) N m on the wheel spin joints,
         steering-wheel angle (rad, positive left). Raises SimulationError if the run goes unphysical."""
-        m, d = self.model, self.data
-        address, layout = self._address, self._layout
-        steering = self.steering
-        status = _pre_step(address, layout, brake_torque_nm, drive_torque_nm, steering.state, steering.geometry,
-                           steer_wheel_angle_rad, self.dt)
+        status = _step(self._address, self._layout, self._prm, self._state, brake_torque_nm, drive_torque_nm,
+                       self._steer_state, self._steer_geometry, steer_wheel_angle_rad)
         if status != _OK:
             self._check(status, (brake_torque_nm, drive_torque_nm))
-        mujoco.mj_step1(m, d)
-        status = _tire_forces(address, layout, drive_torque_nm, self._prm, self._state)
-        if status != _OK:
-            self._check(status, drive_torque_nm)
-        mujoco.mj_step2(m, d)
-        status = _read_state(address, layout, self._warning_number, self._prm, self._state)
-        if status != _OK:
-            self._check(status)
-        self.time = d.time
 
     def _check(self, status: int, value: object = ()) -> None:
         """Raise the SimulationError a kernel's status code stands for (nothing for _OK)."""
@@ -529,7 +599,7 @@ class VehiclePhysics:
         if status == _BAD_BRAKE:
             raise SimulationError(t, "brake_torque_nm", f"must be finite and >= 0, got {value[0]}")
         if status == _BAD_TIRE:
-            raise SimulationError(t, "tire_force_n", f"a tire force is not finite (drive torque {value})")
+            raise SimulationError(t, "tire_force_n", f"a tire force is not finite (drive torque {value[1]})")
         if status == _NOT_FINITE:
             raise SimulationError(t, "qpos/qvel", "the state is not finite")
         if status == _TOO_FAST:
