@@ -11,7 +11,9 @@ the value. Tables:
     [road]       the road's friction map   (vehicle.road)
     [initial]    speed, x, y, yaw
     [driver]     steering {kind, ...}, brake {kind, ...}, speed {mode, until, throttle}
-    [actuator]   kind, params (1, 2 = per axle, or 4 = per corner), controller, controller_params, limits
+    [actuator]   kind, params (1, 2 = per axle, or 4 = per corner), controller, controller_params, limits;
+                 params = ["default"] and controller = "default" take the kind's preset
+                 (models/actuators/presets.toml)
     [ecu]        file (models/ecu) + any ECU parameter, overriding that file
     [sensors]    file (models/ecu) + any sensor parameter, overriding that file
     [[faults]]   corner, kind, onset, value
@@ -36,11 +38,14 @@ from vehicle.fmvss126 import Fmvss126Params
 from vehicle.metrics import METRIC_NAMES, Bound, MetricParams
 from vehicle.road import Road, load_surfaces
 from vehicle.sensors import SensorParams
+from vehicle.vehicle_params import load_vehicle
+from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.faults import FAULT_KINDS, FaultSpec
 from wheelbrake.parameters import ParameterError, apply_overrides, choice, from_table, quantity, read_toml
 from wheelbrake.paths import ACTUATORS_DIR, CONTROLLERS_DIR, MODELS_DIR, SCENARIOS_DIR, model_file
 
 DEFAULTS_FILE = SCENARIOS_DIR / "common" / "defaults.toml"
+PRESETS_FILE = ACTUATORS_DIR / "presets.toml"
 ECU_DIR = MODELS_DIR / "ecu"
 CORNER_NAMES = ("FL", "FR", "RL", "RR")
 
@@ -227,6 +232,9 @@ def scenario_from_table(table: dict[str, Any], *, file: Path) -> Scenario:
     driver_params = _driver(table["driver"], file)
     if require_fmvss126 and not isinstance(driver_params.steering, driver.SineDwellSteer):
         raise ParameterError(file, "pass.fmvss126", True, "needs driver.steering.kind = 'sine-dwell'")
+    vehicle = from_table(VehicleChoice, table["vehicle"], file=file, prefix="vehicle")
+    actuator = _checked(ActuatorChoice, _with_preset(table["actuator"], file), file, "actuator")
+    _check_calipers(actuator, vehicle, file)
     ecu = _with_file(EcuParams, table["ecu"], file, "ecu")
     try:
         check_multiple(ecu.sample_time, rates.physics_dt, name="ecu.sample_time")
@@ -245,11 +253,11 @@ def scenario_from_table(table: dict[str, Any], *, file: Path) -> Scenario:
         duration=header.duration,
         seed=header.seed,
         stop_at_rest=header.stop_at_rest,
-        vehicle=from_table(VehicleChoice, table["vehicle"], file=file, prefix="vehicle"),
+        vehicle=vehicle,
         road=Road.from_table(table["road"], file=file, surfaces=load_surfaces()),
         initial=from_table(Initial, table["initial"], file=file, prefix="initial"),
         driver=driver_params,
-        actuator=_checked(ActuatorChoice, table["actuator"], file, "actuator"),
+        actuator=actuator,
         ecu=ecu,
         sensors=sensors,
         faults=faults,
@@ -260,6 +268,44 @@ def scenario_from_table(table: dict[str, Any], *, file: Path) -> Scenario:
         bounds=bounds,
         require_fmvss126=require_fmvss126,
     )
+
+
+def _with_preset(table: Any, file: Path) -> Any:
+    """The [actuator] table with ``params = ["default"]`` and ``controller = "default"`` replaced by the
+    kind's preset (models/actuators/presets.toml); a preset controller brings its parameter file."""
+    if not isinstance(table, dict):
+        return table
+    presets = read_toml(PRESETS_FILE)
+    kind = table.get("kind")
+    if kind not in presets:
+        return table  # from_table names the bad kind
+    preset = presets[kind]
+    out = dict(table)
+    if out.get("params") == ["default"]:
+        out["params"] = preset["params"]
+    if out.get("controller") == "default":
+        out["controller"] = preset["controller"]
+        if out.get("controller_params") == "default":
+            out["controller_params"] = preset["controller_params"]
+    return out
+
+
+def _check_calipers(actuator: ActuatorChoice, vehicle: VehicleChoice, file: Path) -> None:
+    """An electric actuator's caliper must be the one the vehicle's brake gain assumes, corner by
+    corner (pressure and brake torque must describe the same piston)."""
+    if actuator.kind not in ("eccentric", "ball-screw"):
+        return
+    brakes = load_vehicle(vehicle.name).brakes
+    expected = (brakes.piston_diameter_front,) * 2 + (brakes.piston_diameter_rear,) * 2
+    names = actuator.corner_params if len(actuator.corner_params) == 4 else actuator.corner_params * 4
+    for corner, (name, diameter) in enumerate(zip(names, expected)):
+        caliper = load_actuator_params(model_file(name, ACTUATORS_DIR)).caliper.diameter
+        if abs(caliper - diameter) > 1e-9:
+            raise ParameterError(
+                file, "actuator.params", list(actuator.params),
+                f"{CORNER_NAMES[corner]} uses {name!r} with a {caliper * 1e3:g} mm caliper piston, but "
+                f"vehicle {vehicle.name!r} brakes that corner with a {diameter * 1e3:g} mm piston",
+            )
 
 
 def check_multiple(period_s: float, physics_dt_s: float, *, name: str) -> int:

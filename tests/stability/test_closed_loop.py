@@ -17,7 +17,7 @@ from vehicle.tire import Tire
 from vehicle.vehicle_params import load_vehicle
 
 KMH = 1 / 3.6
-ECCENTRIC = ["actuator.kind=eccentric", "actuator.controller=smc", 'actuator.params=["report_design"]']
+ECCENTRIC = ["actuator.kind=eccentric", "actuator.controller=smc", 'actuator.params=["report_design", "report_design_rear"]']
 _runs: dict = {}
 
 

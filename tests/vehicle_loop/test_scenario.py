@@ -45,7 +45,10 @@ def test_switching_a_profile_kind_drops_the_old_kind_keys():
         ("driver.brake.kind=slam", "driver.brake.kind", "expected one of"),
         ("driver.brake.pressure_bar=-5", "driver.brake.pressure_bar", "out of range"),
         ("actuator.kind=hydraulic", "actuator.kind", "one of"),
-        ("actuator.kind=eccentric", "actuator", "needs a controller"),
+        ('actuator={kind="eccentric", params=["default"], controller="none", controller_params="default", '
+         'limits="ideal"}', "actuator", "needs a controller"),
+        ('actuator={kind="eccentric", params=["report_design"], controller="smc", controller_params="default", '
+         'limits="ideal"}', "actuator.params", "brakes that corner with a 45 mm piston"),
         ('actuator.params=["nonesuch"]', "actuator", "no parameter file 'nonesuch'"),
         ("rates.controller_dt_ms=2.5", "rates.controller_dt", "not a whole multiple"),
         ("ecu.sample_time_ms=2.5", "ecu.sample_time", "not a whole multiple"),
@@ -77,3 +80,23 @@ def test_unknown_file_and_bad_toml(tmp_path):
     with pytest.raises(ParameterError, match="not valid TOML"):
         load_scenario(bad)
     assert scenario_file("straight_brake_dry_100kmh") == BASE
+
+
+@pytest.mark.parametrize(
+    "kind, params, controller, controller_params",
+    [
+        ("ideal", ("ideal",), "none", "default"),
+        ("eccentric", ("report_design", "report_design_rear"), "smc", "smc_tuned"),
+        ("ball-screw", ("ball_screw", "ball_screw_rear"), "smc", "smc_tuned"),
+        ("valve", ("valve_modulator", "valve_modulator_rear"), "none", "default"),
+    ],
+)
+def test_actuator_kind_alone_takes_its_preset(kind, params, controller, controller_params):
+    s = load_scenario(BASE, [f"actuator.kind={kind}"])
+    assert (s.actuator.params, s.actuator.controller, s.actuator.controller_params) == (
+        params, controller, controller_params)
+
+
+def test_a_named_controller_keeps_its_own_parameter_file():
+    s = load_scenario(BASE, ["actuator.kind=eccentric", "actuator.controller=pid"])
+    assert s.actuator.controller == "pid" and s.actuator.controller_params == "default"
