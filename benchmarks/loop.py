@@ -33,7 +33,7 @@ from vehicle.sensors import Sensors
 from vehicle.vehicle_params import load_vehicle
 
 OVERRIDES = ["duration=10", "actuator.kind=eccentric", "actuator.controller=smc",
-             'actuator.params=["report_design"]']
+             'actuator.params=["report_design", "report_design_rear"]']
 #: Brake torque (N m) on each wheel in the braked bare loop: a moderate stop's front-axle torque (estimate).
 BRAKED_TORQUE_NM = 1000.0
 

@@ -10,11 +10,13 @@ One step of ``rates.physics_dt`` (DESIGN.md "One physics step"):
     brake torque = pressure * brake_torque_per_pa -> VehiclePhysics.step
 
 Every signal is buffered in arrays preallocated for the whole run (every ``rates.record_dt``; the
-ECU's own signals, ``ecu_*``, at its ticks, on the time base ``ecu_time_s``); nothing is allocated
-or logged per step. A run ends at ``duration`` or, with ``stop_at_rest``,
-at the first sample at rest after brake onset. Unphysical values (non-finite, pressures outside
-[0, checks.max_pressure]) raise SimulationError naming the time and the signal. Runs are deterministic: the
-only randomness is the sensors' generator, seeded from the scenario.
+ECU's own signals, ``ecu_*``, at its ticks, on the time base ``ecu_time_s``), one compiled row copy
+a sample (vehicle.signal_buffer); nothing is allocated or logged per step, and the loop binds its
+callees once, so that a step costs little beyond their calls (~3 us, measured by stubbing them out
+in benchmarks/loop.py's maneuver). A run ends at ``duration`` or, with ``stop_at_rest``, at the
+first sample at rest after brake onset. Unphysical values (non-finite, pressures outside
+[0, checks.max_pressure]) raise SimulationError naming the time and the signal. Runs are
+deterministic: the only randomness is the sensors' generator, seeded from the scenario.
 """
 
 from __future__ import annotations
@@ -95,6 +97,7 @@ def ecu_vehicle_data(params: VehicleParams, physics: VehiclePhysics, tire: Tire)
         mass=params.chassis.mass,
         yaw_inertia=params.chassis.yaw_inertia,
         rolling_radius=tp.unloaded_radius - tp.rolling_radius_factor * deflection,
+        rolling_radius_per_load=tp.rolling_radius_factor / tp.vertical_stiffness,
         wheel_spin_inertia=float(physics.model.body_inertia[spin_body][1] + physics.model.dof_armature[spin_dof]),
         steering_ratio=params.steering.ratio,
         understeer_gradient=understeer_gradient(params, tire),
@@ -239,7 +242,7 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
         from tqdm import tqdm
 
         bar = tqdm(total=n_steps, desc=scenario.name, unit="step", leave=False)
-    # the loop's names bound once: each step costs only its calls
+    # names bound once: a step costs its calls and little else (no property calls)
     rest_speed = scenario.metrics.rest_speed
     rest_from = onset if scenario.stop_at_rest else math.inf  # the run may stop at rest from then on
     max_pressure = scenario.checks.max_pressure
@@ -264,7 +267,7 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
                 if t >= drive_until:
                     drive = no_drive
                 elif hold:
-                    drive = driveline.hold_speed(target_speed, physics.speed_mps, driver_dt)
+                    drive = driveline.hold_speed(target_speed, float(speed), driver_dt)
                 else:
                     drive = driveline.throttle(throttle)
             if k % ecu_every == 0:

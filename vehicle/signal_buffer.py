@@ -123,11 +123,11 @@ class SignalBuffer:
 
     def first_nonfinite(self, start: int, stop: int) -> tuple[int, str] | None:
         """(row, signal name) of the first non-finite recorded float in rows start..stop, or None."""
-        if np.isfinite(self._rows[start:stop, :self._float_bytes].view(np.float64)).all():
-            others = [b for b, block in enumerate(self._blocks) if block.dtype.kind == "f" and block.dtype != np.float64]
-        else:
-            others = [b for b, block in enumerate(self._blocks) if block.dtype.kind == "f"]
-        suspects = {b for b in others if not np.isfinite(self._block_rows(b, start, stop)).all()}
+        # the float64 region in one test; then block by block where it fails, and the other floats
+        region_finite = np.isfinite(self._rows[start:stop, :self._float_bytes].view(np.float64)).all()
+        floats = [b for b, block in enumerate(self._blocks)
+                  if block.dtype.kind == "f" and not (region_finite and block.dtype == np.float64)]
+        suspects = {b for b in floats if not np.isfinite(self._block_rows(b, start, stop)).all()}
         worst: tuple[int, str] | None = None
         for name, (b, index, _) in self._signals.items():
             if b not in suspects or index.size == 0:

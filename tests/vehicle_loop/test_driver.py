@@ -53,6 +53,8 @@ def test_pedal_profiles_and_speed_hold():
     assert hold.active(1.0, brake_onset_s=2.0) and not hold.active(2.5, brake_onset_s=2.0)
     assert not hold.active(5.0, brake_onset_s=math.inf)
     assert not SpeedControl(mode="coast", until=5.0, throttle=0.0).active(1.0, brake_onset_s=math.inf)
+    assert hold.active_until_s(2.0) == 2.0 and hold.active_until_s(math.inf) == 5.0
+    assert SpeedControl(mode="coast", until=5.0, throttle=0.0).active_until_s(math.inf) == -math.inf
 
 
 def test_pure_pursuit_closed_form_and_sign():

@@ -58,3 +58,14 @@ def test_first_nonfinite_names_row_and_signal():
     assert buf.first_nonfinite(0, 2) == (1, "speed")
     with pytest.raises(ValueError, match="twice"):
         buf.add_array("vector", owner.vector)
+
+
+def test_record_outside_the_rows_raises():
+    owner = Owner()
+    buf = SignalBuffer(2)
+    buf.add_array("vector", owner.vector)
+    buf.allocate()
+    buf.record(1)
+    for j in (2, -1):
+        with pytest.raises(IndexError, match="outside"):
+            buf.record(j)
