@@ -391,6 +391,8 @@ class VehiclePhysics:
         m = self.model
         m.opt.timestep = self.dt
         m.opt.gravity[:] = (0.0, 0.0, -params.gravity)
+        m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # tires are computed forces; the
+        # MJCF's tire-ground contacts exist only so the file stands on its wheels in a viewer
         body, joint = mujoco.mjtObj.mjOBJ_BODY, mujoco.mjtObj.mjOBJ_JOINT
         self._chassis = _name_id(m, body, "chassis")
         if m.jnt_type[m.body_jntadr[self._chassis]] != mujoco.mjtJoint.mjJNT_FREE:

@@ -4,9 +4,10 @@
   Masses sum to the FMVSS 126 test mass 1918 kg (curb 1750 kg + 168 kg). The chassis frame origin is the
   whole vehicle's centre of gravity at the design ride height: 57 % of the static load on the front axle
   (l_f = 1.22851 m, l_r = 1.62849 m), 0.68 m above the ground.
-  Tires are not MuJoCo contacts: vehicle/tire.py computes their forces and applies them at the contact
-  patch through xfrc_applied; the ground plane is for display only (contacts are disabled). Opened alone in
-  a viewer the car therefore falls through the plane.
+  Tires are not MuJoCo contacts in the simulator: vehicle/tire.py computes their forces and applies them
+  at the contact patch through xfrc_applied, and vehicle/physics.py switches MuJoCo's contacts off at load.
+  The tire cylinders and the ground still collide in this file, so that opened alone in a viewer
+  (python -m mujoco.viewer --mjcf models/vehicles/equinox.xml) the car stands on its wheels.
   Brakes are the wheel spin joints' dry friction (dof_frictionloss, set each step to the brake torque).
   Each suspension spring's reference (springref) is set at load to the static preload so that the car
   rests at joint position 0 (vehicle/physics.py).
@@ -14,12 +15,10 @@
 <mujoco model="equinox">
   <compiler angle="radian" inertiafromgeom="false" autolimits="true"/>
   <!-- standard gravity 9.80665 m/s^2 (vehicle/physics.py sets it from equinox.toml); 1 ms step; contacts
-       off (tires are computed forces). Solver PGS: the only constraint rows are the four brakes' dry
+       only for the viewer (vehicle/physics.py disables them: tires are computed forces). Solver PGS: the only constraint rows are the four brakes' dry
        friction and the travel stops, a small dual problem; it gives the Newton solver's trajectories
        to 1e-12 and saves ~1 us a step -->
-  <option timestep="0.001" gravity="0 0 -9.80665" integrator="Euler" solver="PGS">
-    <flag contact="disable"/>
-  </option>
+  <option timestep="0.001" gravity="0 0 -9.80665" integrator="Euler" solver="PGS"/>
 
   <default>
     <geom contype="0" conaffinity="0" group="1"/>
@@ -49,7 +48,7 @@
       <joint type="hinge" axis="0 1 0" solreffriction="0.002 1" solimpfriction="0.999 0.9999 0.001"/>
     </default>
     <default class="tire">
-      <geom type="cylinder" size="0.362 0.1125" zaxis="0 1 0" rgba="0.12 0.12 0.12 1"/>
+      <geom type="cylinder" size="0.362 0.1125" zaxis="0 1 0" rgba="0.12 0.12 0.12 1" contype="1" conaffinity="1"/>
     </default>
     <default class="rim_mark">
       <geom type="box" size="0.30 0.116 0.03" rgba="0.75 0.75 0.78 1"/>
@@ -61,7 +60,7 @@
 
   <worldbody>
     <light pos="0 0 30" dir="0 0 -1" directional="true"/>
-    <geom name="ground" type="plane" size="0 0 1" rgba="0.35 0.37 0.35 1"/>
+    <geom name="ground" type="plane" size="0 0 1" rgba="0.35 0.37 0.35 1" contype="1" conaffinity="1"/>
 
     <body name="chassis" pos="0 0 0.68">
       <freejoint name="chassis"/>

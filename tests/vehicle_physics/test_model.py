@@ -102,3 +102,21 @@ def test_mjcf_suspension_realises_the_toml_targets(params, car):
         tendon = m.tendon(f"antiroll_{axle}").id
         assert m.tendon_stiffness[tendon] * track**2 == pytest.approx(target, rel=0.001)
         assert np.all(m.tendon_lengthspring[tendon] == 0.0)  # the bar is relaxed when both sides are level
+
+
+def test_mjcf_alone_stands_on_its_wheels(params):
+    """Opened in a viewer (MuJoCo's own contacts, no tire model), the car settles on its tires."""
+    m = mujoco.MjModel.from_xml_path(str(params.mjcf_path))
+    d = mujoco.MjData(m)
+    chassis = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "chassis")
+    mujoco.mj_forward(m, d)
+    start = d.xpos[chassis].copy()
+    for _ in range(3000):
+        mujoco.mj_step(m, d)
+    assert np.all(np.isfinite(d.qpos))
+    assert abs(d.xpos[chassis][2] - start[2]) < 0.15  # settles on springs and tires, no fall-through
+    assert d.ncon >= 4
+
+
+def test_simulator_disables_mujoco_contacts(car):
+    assert car.model.opt.disableflags & mujoco.mjtDisableBit.mjDSBL_CONTACT
