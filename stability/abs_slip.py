@@ -24,6 +24,10 @@ J v / R scaled gain is weak at low speed) the command decays at least with time 
 ``dump_time``, the integral following it; once the slip is back under the target the integral
 restarts from no lower than zero, so the command returns at once to the feed-forward level
 instead of winding back up from the dump (the stepped re-apply of valve ABS, done in one step).
+The command never falls below ``min_pressure`` while the wheel is controlled: the pads stay in
+contact, and an electro-hydraulic corner stays under its pressure controller (below its release
+level it would switch to the return-to-rest law, whose dump from 100 bar takes ~130 ms instead
+of ~40 ms: the difference between a 0.14 s and a 0.04 s lock at a dry -> ice jump).
 
 """
 
@@ -70,6 +74,7 @@ class SlipAbs:
         measured longitudinal acceleration."""
         p = self.params
         dt = self._dt
+        floor = p.min_pressure
         enabled = speed_mps >= self.antilock.min_speed
         speed = max(speed_mps, self.antilock.min_speed)
         torque_per_slip = self._inertia_over_radius * speed
@@ -104,7 +109,7 @@ class SlipAbs:
             if float(slip[i]) < p.deep_slip_fraction * target:
                 dumped = float(self.command_pa[i]) * self._dump_factor
                 if pressure > dumped:
-                    pressure = max(dumped, 0.0)
+                    pressure = max(dumped, floor)
                     integral = self._integral_for(pressure * gain, feedforward, proportional,
                                                   torque_per_slip) - error * dt
                     self._dumped[i] = True
@@ -118,8 +123,8 @@ class SlipAbs:
                 self._satisfied_s[i] += dt
                 if error < 0.0:
                     integral += error * dt
-            elif pressure <= 0.0:
-                pressure = 0.0
+            elif pressure <= floor:
+                pressure = floor
                 self._satisfied_s[i] = 0.0
                 if error > 0.0:
                     integral += error * dt

@@ -9,6 +9,12 @@ taken as its measured pressure's, clipped to [0, request]. Then, on the base bra
    moment is M = sum(side_i (t_i / 2) F_i) (side +1 left); if |M| exceeds
    ``max_asymmetric_yaw_moment``, the healthy wheels of the stronger side are scaled down until
    it does not.
+
+After ABS (:meth:`DegradedMode.limit_command`) the same limit is applied again to the final
+commands: ABS may hold the redistributed wheel far below its request (its grip estimate is an
+upper bound), which would leave the other side's wheels a larger moment than the base brake
+allowed. The limit widens by the ESC's own yaw-moment demand in that demand's direction, so the
+degraded mode never undoes a stabilising ESC moment.
 """
 
 from __future__ import annotations
@@ -58,22 +64,47 @@ class DegradedMode:
                     extra = min(p.redistribution_share * missing, room)
                     out[partner] += extra / self._gain[partner]
                 force[i] = actual * self._gain[i] / self._radius
+        self.asymmetric_moment[0] = self._limit(out, fault=fault, friction=friction, load_n=load_n,
+                                                low=-p.max_asymmetric_yaw_moment,
+                                                high=p.max_asymmetric_yaw_moment)
+        return out
+
+    def limit_command(self, command_pa: np.ndarray, *, fault: np.ndarray, measured_pa: np.ndarray,
+                      friction: np.ndarray, load_n: np.ndarray, esc_moment_nm: float) -> None:
+        """Scale down, in place, the stronger side's healthy commands (4,) Pa after ABS so the yaw
+        moment of all brake forces stays within +-max_asymmetric_yaw_moment, widened by the ESC's
+        demand ``esc_moment_nm`` (N m, + counter-clockwise) on its side. No-op without a fault."""
+        if not (fault[0] or fault[1] or fault[2] or fault[3]):
+            return
+        force = self._force
         for i in range(4):
-            if not fault[i]:  # what the wheel can give: its request, at most its grip
-                force[i] = min(out[i] * self._gain[i] / self._radius,
+            if fault[i]:  # what its measured pressure gives, at most its grip (a locked wheel slides)
+                force[i] = min(max(float(measured_pa[i]), 0.0) * self._gain[i] / self._radius,
+                               float(friction[i] * load_n[i]))
+        limit = self.params.max_asymmetric_yaw_moment
+        self.asymmetric_moment[0] = self._limit(command_pa, fault=fault, friction=friction, load_n=load_n,
+                                                low=-limit + min(esc_moment_nm, 0.0),
+                                                high=limit + max(esc_moment_nm, 0.0))
+
+    def _limit(self, pressure_pa: np.ndarray, *, fault: np.ndarray, friction: np.ndarray,
+               load_n: np.ndarray, low: float, high: float) -> float:
+        """Scale the stronger side's healthy pressures (in place) until the yaw moment lies in
+        [low, high] N m; faulted corners' forces are already in ``self._force``. Returns the moment."""
+        force = self._force
+        for i in range(4):
+            if not fault[i]:  # what the wheel can give: its pressure, at most its grip
+                force[i] = min(float(pressure_pa[i]) * self._gain[i] / self._radius,
                                float(friction[i] * load_n[i]))
         moment = float(np.dot(self._arm, force))
-        limit = p.max_asymmetric_yaw_moment
-        if abs(moment) > limit:
-            side = 1.0 if moment > 0.0 else -1.0
-            healthy = (CORNER_SIDE == side) & ~fault
-            strong = float(np.dot(self._arm[healthy], force[healthy])) * side
-            scale = max(0.0, 1.0 - (abs(moment) - limit) / strong) if strong > 0.0 else 1.0
-            out[healthy] *= scale
-            force[healthy] *= scale
-            moment = float(np.dot(self._arm, force))
-        self.asymmetric_moment[0] = moment
-        return out
+        if low <= moment <= high:
+            return moment
+        side, excess = (1.0, moment - high) if moment > high else (-1.0, low - moment)
+        healthy = (CORNER_SIDE == side) & ~fault
+        strong = float(np.dot(self._arm[healthy], force[healthy])) * side
+        scale = max(0.0, 1.0 - excess / strong) if strong > 0.0 else 1.0
+        pressure_pa[healthy] *= scale
+        force[healthy] *= scale
+        return float(np.dot(self._arm, force))
 
     def reset(self) -> None:
         """Back to the state after construction."""

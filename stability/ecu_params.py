@@ -128,6 +128,9 @@ class AbsSlipParams:
         "1", "integral gain as a share of bandwidth^2 (0.25 = critically damped)", gt=0.0)
     feedforward_fraction: float = _quantity(
         "1", "feed-forward torque as a share of the estimated friction torque", min=0.0, max=1.5)
+    min_pressure: float = _quantity(
+        "Pa", "lowest command on a controlled wheel (pads kept in contact; electro-hydraulic "
+        "corners stay under their pressure controller, above its release level)", min=0.0)
 
 @dataclasses.dataclass(frozen=True)
 class SpeedProbeParams:
@@ -196,6 +199,9 @@ class EcuParams:
     degraded: DegradedParams = _described("degraded modes")
 
     def __post_init__(self) -> None:
+        if not self.abs_slip.min_pressure < self.distribution.braking_threshold:
+            raise ValueError(f"abs_slip.min_pressure = {self.abs_slip.min_pressure!r} Pa must be below "
+                             f"distribution.braking_threshold = {self.distribution.braking_threshold!r} Pa")
         probe = self.speed_probe
         if not probe.duration < probe.period:
             raise ValueError(f"speed_probe.duration = {probe.duration!r} s must be shorter than "

@@ -80,13 +80,13 @@ class EcuVehicleData:
     mass: float
     yaw_inertia: float
     rolling_radius: float
+    rolling_radius_per_load: float
     wheel_spin_inertia: float
     steering_ratio: float
     understeer_gradient: float
     cornering_stiffness_rear: float
     brake_torque_per_pa: tuple[float, float, float, float]
     static_load: tuple[float, float, float, float]
-    rolling_radius_per_load: float = 0.0
 
     def __post_init__(self) -> None:
         positive = ("wheelbase", "track_front", "track_rear", "cg_height", "mass", "yaw_inertia",

@@ -5,8 +5,8 @@ One :meth:`Supervisor.step` per ECU sample (``EcuParams.sample_time``):
     estimation (loads, reference speed, slip, wheel acceleration, friction, sideslip)
     -> base brake (pedal with EBD) -> degraded mode (faulted corners)
     -> ESC (adds single-wheel pressure) -> ABS (limits each wheel's request to what its slip
-    allows) -> split-mu (GMA, select-low) -> reference-speed probe -> arbitration (clip, who
-    decided)
+    allows) -> split-mu (GMA, select-low) -> degraded mode's yaw-moment limit on the commands
+    -> reference-speed probe -> arbitration (clip, who decided)
 
 ``abs = "off"`` and ``esc = "off"`` leave the pedal demand distributed with the fixed front/rear
 split (and EBD when on). Every decision is visible in :meth:`signals` (the same arrays each call).
@@ -148,6 +148,9 @@ class Supervisor:
         np.copyto(command, abs_command)
         if params.abs != "off":
             self.split_mu.update(command, request_pa=request, active=self._abs_active, esc_pa=esc)
+            self.degraded.limit_command(command, fault=meas.actuator_fault, measured_pa=meas.pressure_pa,
+                                        friction=friction, load_n=load,
+                                        esc_moment_nm=float(self.yaw_control.yaw_moment_demand[0]))
             np.less(command, abs_command, out=self._limited)
             self.speed_probe.apply(command)
         setpoint = self.arbitration.settle(

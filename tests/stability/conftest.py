@@ -47,7 +47,9 @@ def _vehicle_data() -> EcuVehicleData:
     return EcuVehicleData(
         wheelbase=wheelbase, track_front=1.59, track_rear=1.59,
         cg_to_front_axle=wheelbase * (1 - front_share), cg_height=0.68, mass=mass,
-        yaw_inertia=2900.0, rolling_radius=0.35, wheel_spin_inertia=1.2, steering_ratio=16.0,
+        yaw_inertia=2900.0, rolling_radius=0.35,
+        rolling_radius_per_load=0.0,  # a load-independent radius: the tests' closed forms use one R
+        wheel_spin_inertia=1.2, steering_ratio=16.0,
         understeer_gradient=2.0e-3, cornering_stiffness_rear=2 * 90e3,
         brake_torque_per_pa=(gain_front, gain_front, gain_rear, gain_rear),
         static_load=(load_front, load_front, load_rear, load_rear),

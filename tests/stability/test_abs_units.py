@@ -180,3 +180,27 @@ def test_slip_rate_feedback_releases_a_wheel_that_runs_away(default_params, vehi
     expected = J * 20.0 / R * p.derivative_gain * (wheel_decel - 0.85 * -9.0) / 20.0 / gain
     np.testing.assert_allclose(b - a, expected, rtol=1e-9)
     assert (b < a).all()
+
+
+def test_slip_abs_never_commands_below_its_floor_while_controlling(default_params, vehicle_data):
+    floor = default_params.abs_slip.min_pressure
+    assert 0.0 < floor < default_params.distribution.braking_threshold
+    abs_ = _slip(default_params, vehicle_data)
+    common = dict(friction=np.ones(4), load_n=np.full(4, 5000.0), speed_mps=20.0,
+                  hold=np.zeros(4, bool), limited=np.zeros(4, bool), wheel_accel_mps2=np.zeros(4),
+                  accel_mps2=-9.0)
+    request = np.full(4, 150e5)
+    measured = np.full(4, 100e5)
+    abs_.update(request, measured_pa=measured, slip=np.full(4, -0.15), **common)
+    assert abs_.active.all()
+    for _ in range(200):  # a locked wheel: the dump and the slip law both drive the command down
+        out = abs_.update(request, measured_pa=measured, slip=np.full(4, -1.0), **common)
+    np.testing.assert_array_equal(out, floor)
+    # braking released: the command follows the request to zero, below the floor
+    out = abs_.update(np.zeros(4), measured_pa=measured, slip=np.full(4, -1.0), **common)
+    assert not abs_.active.any() and (out == 0.0).all()
+
+
+def test_slip_abs_floor_must_lie_below_the_braking_threshold(make_params):
+    with pytest.raises(ValueError, match="abs_slip.min_pressure"):
+        make_params(abs_slip={"min_pressure_bar": 1.0})

@@ -58,3 +58,33 @@ def test_redistribution_stops_at_the_partner_wheels_grip(default_params, vehicle
                       friction=friction, load_n=load)
     rear_force = out[2] * vehicle_data.brake_torque_per_pa[2] / vehicle_data.rolling_radius
     assert rear_force == pytest.approx(0.8 * 2500.0)
+
+
+def test_after_abs_the_moment_of_all_commands_is_limited_unless_esc_asks_for_it(default_params, vehicle_data):
+    p = default_params.degraded
+    mode = DegradedMode(p, vehicle_data)
+    fault = np.array([True, False, False, False])
+    measured = np.array([30e5, 0.0, 0.0, 0.0])  # the failed corner still gives 30 bar
+    # ABS held the rear-left far below its redistributed request: the right side is now stronger
+    command = np.array([150e5, 80e5, 20e5, 40e5])
+    actual = command.copy()
+    actual[0] = measured[0]
+    assert _moment(actual, vehicle_data) < -p.max_asymmetric_yaw_moment
+    limited = command.copy()
+    mode.limit_command(limited, fault=fault, measured_pa=measured, esc_moment_nm=0.0, **GRIP)
+    actual = limited.copy()
+    actual[0] = measured[0]
+    assert _moment(actual, vehicle_data) == pytest.approx(-p.max_asymmetric_yaw_moment)
+    assert limited[0] == command[0] and limited[2] == command[2]  # only the strong side's healthy wheels
+    assert limited[1] / command[1] == pytest.approx(limited[3] / command[3]) and limited[1] < command[1]
+    # an ESC demand towards the stronger side widens the limit by that demand
+    widened = command.copy()
+    mode.limit_command(widened, fault=fault, measured_pa=measured, esc_moment_nm=-2000.0, **GRIP)
+    actual = widened.copy()
+    actual[0] = measured[0]
+    assert _moment(actual, vehicle_data) == pytest.approx(-p.max_asymmetric_yaw_moment - 2000.0)
+    assert widened[1] > limited[1]
+    # no fault: the commands are left alone
+    untouched = command.copy()
+    mode.limit_command(untouched, fault=np.zeros(4, bool), measured_pa=measured, esc_moment_nm=0.0, **GRIP)
+    np.testing.assert_array_equal(untouched, command)
