@@ -32,10 +32,16 @@ from typing import Any, Callable, Literal, Protocol, Sequence, TypeVar
 
 import numpy as np
 
+from wheelbrake.controlled_step import (BANK_COMMAND, BANK_COUNT, BANK_IMPLIED, BANK_LOWER, BANK_SETPOINT,
+                                        BANK_TARGET, BANK_UPPER, CONTROL_GS_PID, CONTROL_PID, CONTROL_SMC,
+                                        SETTING_COUNT, SETTING_MAX_SPEED, SETTING_MAX_TARGET,
+                                        SETTING_NEGATIVE_POSITION_GAIN, SETTING_RELEASE_PRESSURE,
+                                        SETTING_SAMPLE_TIME, SETTING_SPEED_GAIN, hold_step, release_all, sample_step)
 from wheelbrake.faults import (DEFAULT_MONITOR_FILE, FaultMonitor, FaultSchedule, FaultSpec, MonitorParams,
                                PressureSensor, load_monitor_params)
 from wheelbrake.parameters import load
 from wheelbrake.paths import ACTUATORS_DIR, model_file
+from wheelbrake.plant import OK
 
 T = TypeVar("T")
 
@@ -61,31 +67,25 @@ class ActuatorBank(Protocol):
 
 class StepClock:
     """Counts steps of one fixed ``dt`` (bound by the first step; another ``dt`` later is a
-    ValueError). ``start_s`` is the time at the start of the current step, ``steps * dt``."""
+    ValueError). Per step a bank runs ``if dt != clock.dt: clock.bind(dt)`` (an attribute
+    compare), takes the step's start time ``clock.steps * dt`` and increments ``steps``."""
 
     def __init__(self) -> None:
         self.dt: float | None = None
         self.steps = 0
-        self.start_s = 0.0
 
-    def tick(self, dt: float) -> bool:
-        """Start a step of ``dt`` s; True on the first step (the caller binds ``dt``)."""
-        first = self.dt is None
-        if first:
-            if not dt > 0.0:
-                raise ValueError(f"dt must be > 0, got {dt!r}")
-            self.dt = dt
-        elif dt != self.dt:
+    def bind(self, dt: float) -> None:
+        """Bind the step to ``dt`` s on the first call; any later call (a different ``dt``) raises."""
+        if self.dt is not None:
             raise ValueError(f"dt = {dt!r} s differs from the step this bank was bound to "
                              f"({self.dt!r} s); build a new bank for another step")
-        self.start_s = self.steps * dt
-        self.steps += 1
-        return first
+        if not dt > 0.0:
+            raise ValueError(f"dt must be > 0, got {dt!r}")
+        self.dt = dt
 
     def reset(self) -> None:
         """Back to time 0; the bound ``dt`` stays."""
         self.steps = 0
-        self.start_s = 0.0
 
 
 ParamsArg = str | Path | Any | Sequence[str | Path | Any]
@@ -249,7 +249,6 @@ class ControlledBank:
                           else min(controller_params.current_limit, p.electrical.current_limit)
                           for p in self.plant.params])
         self.current_limit_a = limit
-        self._lower_limit_a = -limit
         cp = controller_params
         if isinstance(cp, PIDParams):
             self.controller: Any = DiscretePID(
@@ -273,18 +272,25 @@ class ControlledBank:
         self.sensor = PressureSensor(self.schedule)
         self.monitor = FaultMonitor(monitor, self.schedule)
         self.clock = StepClock()
-        self.setpoint_pa = np.zeros(n)
-        self.target_pa = np.zeros(n)
-        self.command_a = np.zeros(n)
+        self._bank = np.zeros((BANK_COUNT, n))
+        self.setpoint_pa = self._bank[BANK_SETPOINT]
+        self.target_pa = self._bank[BANK_TARGET]
+        self.command_a = self._bank[BANK_COMMAND]
+        self.implied_pressure_pa = self._bank[BANK_IMPLIED]
+        self._bank[BANK_UPPER] = limit
+        self._bank[BANK_LOWER] = -limit
         self.released = np.zeros(n, dtype=bool)
-        self.implied_pressure_pa = np.zeros(n)
-        self._previous_a = np.zeros(n)
-        self._release_a = np.zeros(n)
-        self._omega_dot = np.zeros(n)
+        self._settings = np.zeros(SETTING_COUNT)
+        self._settings[[SETTING_RELEASE_PRESSURE, SETTING_MAX_TARGET, SETTING_NEGATIVE_POSITION_GAIN,
+                        SETTING_MAX_SPEED, SETTING_SPEED_GAIN, SETTING_SAMPLE_TIME]] = (
+            cp.release_pressure, self.reference.params.max_pressure, -self.release.position_gain,
+            self.release.max_speed, self.release.speed_gain, sample_time_s)
+        self._reference_in = np.zeros((3, n))
         self._frozen = {name: np.zeros(n) for name in
                         ("motor_angle_rad", "eccentric_angle_rad", "x_act_m", "pressure_pa")}
         self._any_stuck = False
         self._was_stuck = np.zeros(n, dtype=bool)
+        self._steps_per_sample = 0
         self.pressure_pa = self.plant.pressure_pa
         plant_signals = self.plant.signals()
         names = ["current_a", "motor_speed_rad_s", "motor_angle_rad", "x_act_m"]
@@ -298,6 +304,21 @@ class ControlledBank:
             self._signals["stroke_exhausted"] = self.guard.exhausted
         if self._uses_filter:
             self._signals["reference_pa"] = self.reference.pressure_pa
+        c = self.controller
+        control = CONTROL_SMC if self._uses_derivatives else (CONTROL_GS_PID if self._scheduled else CONTROL_PID)
+        pid = c.pid if self._scheduled else c
+        # the arguments of sample_step after the setpoint, bank, filter and reference (see its docstring)
+        self._sample_args = (
+            control, self._uses_filter and not self._uses_derivatives,
+            c.model.coef if self._uses_derivatives else self.model.coef,
+            c.state if self._uses_derivatives else pid.state,
+            c.settings if self._uses_derivatives else pid.settings,
+            c.table if self._scheduled else np.zeros((4, 1)),
+            self.model.coef, self.model.table, self.guard.enabled, self.guard.limits, self.guard.exhausted,
+            self.schedule.masks, self.schedule.sensor_bias_pa, self.sensor.reading_pa, self.monitor.limits,
+            self.monitor.timers, self.monitor.fault, self.plant.coef, self.plant.table, self.plant.state,
+            self.plant.stuck)
+        self._hold_args = (self.plant.coef, self.plant.table, self.plant.state, self.plant.stuck)
         self.reset()
 
     @property
@@ -334,101 +355,71 @@ class ControlledBank:
         self._was_stuck[:] = False
         reading = self.sensor.sample(self.plant.pressure_pa)
         self.released[:] = True
-        np.copyto(self.command_a, self._release_current(reading))
+        release_all(self.model.coef, self._settings, self._bank, self.plant.state, reading, self.command_a)
         self.controller.preset(self.command_a, self.released)
 
     def _bind_step(self, dt: float) -> None:
-        ratio = self.sample_time_s / dt
-        steps = round(ratio)
-        if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
-            raise ValueError(f"controller sample time {self.sample_time_s!r} s is not a whole multiple "
-                             f"of the step dt = {dt!r} s")
-        self._steps_per_sample = steps
+        """Bind the step ``dt`` s on the first call (the clock refuses any later one)."""
+        if self.clock.dt is None and dt > 0.0:
+            ratio = self.sample_time_s / dt
+            steps = round(ratio)
+            if steps < 1 or abs(ratio - steps) > 1e-9 * ratio:
+                raise ValueError(f"controller sample time {self.sample_time_s!r} s is not a whole multiple "
+                                 f"of the step dt = {dt!r} s")
+            self._steps_per_sample = steps
+        self.clock.bind(dt)
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
-        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
-        if self.clock.dt is None or self.clock.steps % self._steps_per_sample == 0:
-            np.copyto(self.setpoint_pa, setpoint_pa)
-            if self.clock.dt is None:
-                self._bind_step(dt)
-            self.reference.update(self.setpoint_pa)
-            r = self.reference
-            return self._advance(self.setpoint_pa, r.pressure_pa, r.rate_pa_s, r.acceleration_pa_s2, dt)
-        np.copyto(self.setpoint_pa, setpoint_pa)
-        return self._advance(None, None, None, None, dt)
+        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
+        return self._advance(setpoint_pa, True, self.reference.state, dt)
 
     def step_reference(self, target_pa: np.ndarray, pd: np.ndarray, pd_dot: np.ndarray,
                        pd_ddot: np.ndarray, dt: float) -> np.ndarray:
         """As :meth:`step` with the reference given instead of filtered: the setpoint
         ``target_pa`` (PID, release decision) and P_d, dP_d/dt, d2P_d/dt2 (SMC), all (N,)."""
-        if self.clock.dt is None:
-            self._bind_step(dt)
-        np.copyto(self.setpoint_pa, target_pa)
-        return self._advance(target_pa, pd, pd_dot, pd_ddot, dt)
+        given = self._reference_in
+        for row, values in zip(given, (pd, pd_dot, pd_ddot)):
+            np.copyto(row, values)
+        return self._advance(target_pa, False, given, dt)
 
-    def _advance(self, target: Any, pd: Any, pd_dot: Any, pd_ddot: Any, dt: float) -> np.ndarray:
-        clock, s = self.clock, self.schedule
-        due = self.clock.steps % self._steps_per_sample == 0
-        clock.tick(dt)
-        if s.advance(clock.start_s):
-            self._any_stuck = bool(s.stuck.any())
-            self.command_a *= s.drive_ok
-            if self._any_stuck:
-                newly = s.stuck & ~self._was_stuck
-                for name, frozen in self._frozen.items():
-                    np.copyto(frozen, self.plant.signals()[name], where=newly)
-                np.copyto(self._was_stuck, s.stuck)
-        if due and target is not None:
-            self._control(target, pd, pd_dot, pd_ddot)
-        self.plant.step(self.command_a, dt)
+    def _advance(self, setpoint_pa: np.ndarray, filter_setpoint: bool, reference: np.ndarray, dt: float) -> np.ndarray:
+        """One step: fault onsets, then a controller sample (every ``_steps_per_sample`` steps)
+        or the held command, and the plant (wheelbrake.controlled_step). O(1) Python per step:
+        attribute compares, one kernel call."""
+        clock = self.clock
+        if dt != clock.dt:
+            self._bind_step(dt)
+        steps = clock.steps
+        clock.steps = steps + 1
+        if steps * dt >= self.schedule.next_onset_s:
+            self._start_faults(steps * dt)
+        if steps % self._steps_per_sample:
+            status, corner = hold_step(setpoint_pa, self._bank, *self._hold_args, dt)
+        else:
+            r = self.reference
+            status, corner = sample_step(setpoint_pa, self._bank, self._settings, self.released, r.settings, r.state,
+                                         filter_setpoint, reference, *self._sample_args, dt)
+        plant = self.plant
+        plant.time_s += dt
+        if status != OK:
+            plant.fail(status, corner)
         if self._any_stuck:
             self._freeze()
-        return self.plant.pressure_pa
+        return self.pressure_pa
 
-    def _control(self, target: np.ndarray, pd: np.ndarray, pd_dot: np.ndarray, pd_ddot: np.ndarray) -> None:
-        """One controller sample: reading -> current command (held until the next sample)."""
-        s, plant, ts = self.schedule, self.plant, self.sample_time_s
-        reading = self.sensor.sample(plant.pressure_pa)
-        np.clip(target, 0.0, self.reference.params.max_pressure, out=self.target_pa)
-        previous = self._previous_a
-        np.copyto(previous, self.command_a)
-        if self._uses_derivatives:
-            wanted = self.controller.update(pd, pd_dot, pd_ddot, reading, plant.eccentric_angle_rad,
-                                            plant.motor_speed_rad_s)
-        elif self._uses_filter:
-            wanted = self.controller.update(pd, reading) if not self._scheduled else \
-                self.controller.update(pd, reading, schedule_pa=self.target_pa)
-        else:
-            wanted = self.controller.update(self.target_pa, reading)
-        np.copyto(self.command_a, wanted)
-        np.less_equal(self.target_pa, self.controller_params.release_pressure, out=self.released)
-        if self.released.any():
-            release = self._release_current(reading)
-            np.copyto(self.command_a, release, where=self.released)
-            self.controller.preset(release, self.released)
-        np.copyto(self.command_a, previous, where=s.sensor_lost)
-        exhausted = self.guard.apply(self.command_a, motor_angle_rad=plant.motor_angle_rad,
-                                     eccentric_angle_rad=plant.eccentric_angle_rad,
-                                     motor_speed_rad_s=plant.motor_speed_rad_s, pressure_pa=reading)
-        if exhausted.any():
-            self.controller.preset(self.command_a, exhausted)  # no windup against the stroke limit
+    def _start_faults(self, start_s: float) -> None:
+        """Apply the fault onsets due at ``start_s``: dead drives lose their command, newly stuck
+        corners keep the position and pressure they have now."""
+        s = self.schedule
+        if not s.advance(start_s):
+            return
+        self._any_stuck = bool(s.stuck.any())
         self.command_a *= s.drive_ok
-        self.model.pressure_at(plant.x_act_m, out=self.implied_pressure_pa)
-        self.monitor.update(self.target_pa, reading, ts, implied_pressure_pa=self.implied_pressure_pa)
-
-    def _release_current(self, reading: np.ndarray) -> np.ndarray:
-        """Current of the release law (N,) A (see :class:`ReleaseParams`), the same array each call."""
-        from wheelbrake.plant import motor_current_into
-
-        r, plant = self.release, self.plant
-        w = self._omega_dot
-        np.multiply(plant.motor_angle_rad, -r.position_gain, out=w)
-        np.clip(w, -r.max_speed, r.max_speed, out=w)
-        w -= plant.motor_speed_rad_s
-        w *= r.speed_gain
-        current = motor_current_into(self.model, theta=plant.eccentric_angle_rad, omega=plant.motor_speed_rad_s,
-                                     omega_dot=w, pressure=reading, out=self._release_a)
-        return np.clip(current, self._lower_limit_a, self.current_limit_a, out=current)
+        if self._any_stuck:
+            newly = s.stuck & ~self._was_stuck
+            for name, frozen in self._frozen.items():
+                np.copyto(frozen, self.plant.signals()[name], where=newly)
+            np.copyto(self._was_stuck, s.stuck)
 
     def _freeze(self) -> None:
         """Stuck corners keep the position and pressure they had at onset."""

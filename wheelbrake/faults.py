@@ -34,6 +34,7 @@ from pathlib import Path
 from typing import Literal, Sequence
 
 import numpy as np
+from numba import njit
 
 from wheelbrake.parameters import load, quantity
 from wheelbrake.paths import CONTROLLERS_DIR, model_file
@@ -76,12 +77,22 @@ def load_monitor_params(path: str | Path = DEFAULT_MONITOR_FILE) -> MonitorParam
     return load(MonitorParams, model_file(path, CONTROLLERS_DIR))
 
 
+#: Rows of :attr:`FaultSchedule.masks` (MASK_COUNT, N) the kernels read.
+MASK_DRIVE_DEAD, MASK_STUCK, MASK_SENSOR_LOST, MASK_ACTIVE, MASK_DRIVE_OK, MASK_MOVABLE, MASK_SENSOR_OK = range(7)
+MASK_COUNT = 7
+#: Entries of :attr:`FaultMonitor.limits` (3,) and rows of its timers (2, N).
+LIMIT_TRACKING, LIMIT_PLAUSIBILITY, LIMIT_PERSISTENCE = range(3)
+TIMER_TRACKING, TIMER_PLAUSIBILITY = range(2)
+
+
 class FaultSchedule:
     """Per-corner fault masks that switch on at their onset times.
 
     Attributes (all shape (N,), updated in place by :meth:`advance`): ``drive_dead``, ``stuck``,
     ``sensor_lost`` (bool), their complements ``drive_ok``, ``movable``, ``sensor_ok``,
-    ``sensor_bias_pa`` (float, Pa) and ``active`` (any fault active).
+    ``sensor_bias_pa`` (float, Pa) and ``active`` (any fault active). The bool masks are the rows
+    of ``masks`` (MASK_COUNT, N) (row order ``MASK_*``). ``next_onset_s``: onset of the next fault
+    still to come (inf when none), so a step needs :meth:`advance` only once its time reaches it.
     """
 
     def __init__(self, faults: Sequence[FaultSpec], n_corners: int) -> None:
@@ -92,15 +103,16 @@ class FaultSchedule:
                 raise ValueError(f"fault corner must be in 0..{n_corners - 1}, got {spec.corner}")
         self.faults = tuple(sorted(faults, key=lambda s: s.onset_s))
         self.n_corners = n_corners
-        self.drive_dead = np.zeros(n_corners, dtype=bool)
-        self.stuck = np.zeros(n_corners, dtype=bool)
-        self.sensor_lost = np.zeros(n_corners, dtype=bool)
+        self.masks = np.zeros((MASK_COUNT, n_corners), dtype=bool)
+        self.drive_dead = self.masks[MASK_DRIVE_DEAD]
+        self.stuck = self.masks[MASK_STUCK]
+        self.sensor_lost = self.masks[MASK_SENSOR_LOST]
+        self.active = self.masks[MASK_ACTIVE]
+        self.drive_ok = self.masks[MASK_DRIVE_OK]
+        self.movable = self.masks[MASK_MOVABLE]
+        self.sensor_ok = self.masks[MASK_SENSOR_OK]
         self.sensor_bias_pa = np.zeros(n_corners)
-        self.active = np.zeros(n_corners, dtype=bool)
-        self.drive_ok = np.ones(n_corners, dtype=bool)
-        self.movable = np.ones(n_corners, dtype=bool)
-        self.sensor_ok = np.ones(n_corners, dtype=bool)
-        self._next = 0
+        self.reset()
 
     def reset(self) -> None:
         """Clear every mask (back to before the first onset)."""
@@ -110,6 +122,7 @@ class FaultSchedule:
             mask[:] = True
         self.sensor_bias_pa[:] = 0.0
         self._next = 0
+        self.next_onset_s = self.faults[0].onset_s if self.faults else np.inf
 
     def advance(self, time_s: float) -> bool:
         """Switch on the faults whose onset is <= ``time_s``; True when a mask changed."""
@@ -128,7 +141,51 @@ class FaultSchedule:
             self.active[spec.corner] = True
             self._next += 1
             changed = True
+        self.next_onset_s = self.faults[self._next].onset_s if self._next < len(self.faults) else np.inf
         return changed
+
+
+@njit(cache=True)
+def sense(masks, bias, pressure, reading):
+    """Sensor readings (N,) Pa written into ``reading``: the true ``pressure`` (N,) Pa plus
+    ``bias`` (N,) Pa where the sensor works; a lost one keeps its last reading."""
+    for c in range(pressure.shape[0]):
+        if masks[MASK_SENSOR_OK, c]:
+            reading[c] = pressure[c] + bias[c]
+
+
+@njit(cache=True)
+def _persisted(timer, expected, reading, threshold, persistence, dt):
+    """(new timer s, flag): the residual timer runs while |expected - reading| > threshold (Pa)."""
+    over = abs(expected - reading) > threshold
+    timer = (timer + dt) * (1.0 if over else 0.0)
+    return timer, timer > persistence
+
+
+@njit(cache=True)
+def monitor_corner(masks, limits, timers, fault, c, setpoint, reading, implied, plausibility, dt):
+    """The monitor (see :class:`FaultMonitor`) for corner ``c`` over ``dt`` s: setpoint, reading
+    and position-implied pressure in Pa; ``plausibility`` runs the second monitor."""
+    if masks[MASK_DRIVE_DEAD, c] or masks[MASK_SENSOR_LOST, c]:
+        fault[c] = True
+    timer, flag = _persisted(timers[TIMER_TRACKING, c], setpoint, reading, limits[LIMIT_TRACKING],
+                             limits[LIMIT_PERSISTENCE], dt)
+    timers[TIMER_TRACKING, c] = timer
+    if flag:
+        fault[c] = True
+    if plausibility:
+        timer, flag = _persisted(timers[TIMER_PLAUSIBILITY, c], implied, reading, limits[LIMIT_PLAUSIBILITY],
+                                 limits[LIMIT_PERSISTENCE], dt)
+        timers[TIMER_PLAUSIBILITY, c] = timer
+        if flag:
+            fault[c] = True
+
+
+@njit(cache=True)
+def monitor_kernel(masks, limits, timers, fault, setpoint, reading, implied, plausibility, dt):
+    """:func:`monitor_corner` for every corner; arrays (N,) (``timers`` (2, N))."""
+    for c in range(fault.shape[0]):
+        monitor_corner(masks, limits, timers, fault, c, setpoint[c], reading[c], implied[c], plausibility, dt)
 
 
 class PressureSensor:
@@ -138,16 +195,14 @@ class PressureSensor:
     def __init__(self, schedule: FaultSchedule) -> None:
         self.schedule = schedule
         self.reading_pa = np.zeros(schedule.n_corners)
-        self._fresh = np.zeros(schedule.n_corners)
 
     def reset(self) -> None:
         self.reading_pa[:] = 0.0
 
     def sample(self, pressure_pa: np.ndarray) -> np.ndarray:
-        """Update and return ``reading_pa`` from the true pressure (N,) in Pa."""
+        """Update and return ``reading_pa`` from the true pressure (N,) in Pa (float64)."""
         s = self.schedule
-        np.add(pressure_pa, s.sensor_bias_pa, out=self._fresh)
-        np.copyto(self.reading_pa, self._fresh, where=s.sensor_ok)
+        sense(s.masks, s.sensor_bias_pa, pressure_pa, self.reading_pa)
         return self.reading_pa
 
 
@@ -157,7 +212,9 @@ class FaultMonitor:
     Detectable at onset: ``motor-dead`` and ``sensor-loss``. Tracking monitor: |setpoint -
     reading| > ``tracking_threshold`` for longer than ``persistence``. Plausibility monitor
     (banks that know their piston position): |reading - position-implied pressure| >
-    ``plausibility_threshold`` for longer than ``persistence``.
+    ``plausibility_threshold`` for longer than ``persistence``. ``limits`` (3,) holds the
+    thresholds and persistence (order ``LIMIT_*``), ``timers`` (2, N) s how long each residual
+    has persisted (rows ``TIMER_*``), for the kernels.
     """
 
     def __init__(self, params: MonitorParams, schedule: FaultSchedule) -> None:
@@ -165,15 +222,12 @@ class FaultMonitor:
         self.params = params
         self.schedule = schedule
         self.fault = np.zeros(n, dtype=bool)
-        self._tracking_time = np.zeros(n)
-        self._plausibility_time = np.zeros(n)
-        self._residual = np.zeros(n)
-        self._over = np.zeros(n, dtype=bool)
+        self.limits = np.array([params.tracking_threshold, params.plausibility_threshold, params.persistence])
+        self.timers = np.zeros((2, n))
 
     def reset(self) -> None:
         self.fault[:] = False
-        self._tracking_time[:] = 0.0
-        self._plausibility_time[:] = 0.0
+        self.timers[:] = 0.0
 
     def update(
         self,
@@ -183,22 +237,8 @@ class FaultMonitor:
         *,
         implied_pressure_pa: np.ndarray | None = None,
     ) -> np.ndarray:
-        """Advance the monitors by ``dt`` s and return ``fault`` (N,) bool."""
-        s, p = self.schedule, self.params
-        self.fault |= s.drive_dead
-        self.fault |= s.sensor_lost
-        self._persist(setpoint_pa, reading_pa, p.tracking_threshold, self._tracking_time, dt)
-        if implied_pressure_pa is not None:
-            self._persist(implied_pressure_pa, reading_pa, p.plausibility_threshold,
-                          self._plausibility_time, dt)
+        """Advance the monitors by ``dt`` s and return ``fault`` (N,) bool; pressures float64 (N,) Pa."""
+        plausibility = implied_pressure_pa is not None
+        monitor_kernel(self.schedule.masks, self.limits, self.timers, self.fault, setpoint_pa, reading_pa,
+                       implied_pressure_pa if plausibility else reading_pa, plausibility, float(dt))
         return self.fault
-
-    def _persist(self, expected: np.ndarray, reading: np.ndarray, threshold: float,
-                 timer: np.ndarray, dt: float) -> None:
-        np.subtract(expected, reading, out=self._residual)
-        np.abs(self._residual, out=self._residual)
-        np.greater(self._residual, threshold, out=self._over)
-        timer += dt
-        timer *= self._over
-        np.greater(timer, self.params.persistence, out=self._over)
-        self.fault |= self._over

@@ -7,42 +7,57 @@ import numpy as np
 from numba import njit
 
 from wheelbrake.controller_params import GainScheduleParams
-from wheelbrake.pid import DiscretePID
+from wheelbrake.pid import PID_KD, PID_KI, PID_KP, DiscretePID
+
+
+#: Rows of :attr:`GainScheduledPID.table` (4, M): schedule pressure (Pa), Kp, Ki, Kd.
+TABLE_PRESSURE, TABLE_KP, TABLE_KI, TABLE_KD = range(4)
 
 
 @njit(cache=True)
-def _interp_into(x, xp, fp, out):
-    """``numpy.interp(x, xp, fp)`` (same arithmetic, ends held) written into ``out``; x, out (N,)."""
+def interpolated(v, xp, fp):
+    """``numpy.interp(v, xp, fp)`` of one value (same arithmetic, ends held)."""
     last = len(xp) - 1
-    for i in range(len(x)):
-        v = x[i]
-        if last == 0:
-            out[i] = fp[0]
-        elif v != v:
-            out[i] = v
-        elif v < xp[0]:
-            out[i] = fp[0]
-        elif v >= xp[last]:
-            out[i] = fp[last]
-        else:
-            j = 0
-            while xp[j + 1] <= v:
-                j += 1
-            if xp[j] == v:
-                out[i] = fp[j]
-            else:
-                slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
-                out[i] = slope * (v - xp[j]) + fp[j]
+    if last == 0:
+        return fp[0]
+    if v != v:
+        return v
+    if v < xp[0]:
+        return fp[0]
+    if v >= xp[last]:
+        return fp[last]
+    j = 0
+    while xp[j + 1] <= v:
+        j += 1
+    if xp[j] == v:
+        return fp[j]
+    slope = (fp[j + 1] - fp[j]) / (xp[j + 1] - xp[j])
+    return slope * (v - xp[j]) + fp[j]
+
+
+@njit(cache=True)
+def schedule_corner(table, pid_state, c, schedule_pa):
+    """Write corner ``c``'s Kp, Ki, Kd at ``schedule_pa`` (Pa) into the PID ``pid_state``."""
+    xp = table[TABLE_PRESSURE]
+    pid_state[PID_KP, c] = interpolated(schedule_pa, xp, table[TABLE_KP])
+    pid_state[PID_KI, c] = interpolated(schedule_pa, xp, table[TABLE_KI])
+    pid_state[PID_KD, c] = interpolated(schedule_pa, xp, table[TABLE_KD])
+
+
+@njit(cache=True)
+def _schedule_kernel(table, pid_state, schedule_pa):
+    for c in range(schedule_pa.shape[0]):
+        schedule_corner(table, pid_state, c, schedule_pa[c])
 
 
 class GainScheduledPID:
-    """N gain-scheduled PID controllers; ``pid`` is the underlying :class:`DiscretePID`."""
+    """N gain-scheduled PID controllers; ``pid`` is the underlying :class:`DiscretePID`, ``table``
+    (4, M) the schedule (rows ``TABLE_*``)."""
 
     def __init__(self, params: GainScheduleParams, *, n_corners: int, sample_time_s: float,
                  current_limit: float | np.ndarray) -> None:
         self.params = params
-        self._table = tuple(np.asarray(v, float) for v in
-                            (params.schedule_pressure, params.kp, params.ki, params.kd))
+        self.table = np.array([params.schedule_pressure, params.kp, params.ki, params.kd], dtype=float)
         self.pid = DiscretePID(n_corners=n_corners, sample_time_s=sample_time_s, kp=params.kp[0],
                                ki=params.ki[0], kd=params.kd[0],
                                filter_coefficient=params.filter_coefficient,
@@ -51,18 +66,14 @@ class GainScheduledPID:
 
     def gains_at(self, setpoint_pa: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(Kp, Ki, Kd), each shaped like ``setpoint_pa`` (Pa), by linear interpolation (new arrays)."""
-        p, kp, ki, kd = self._table
+        p, kp, ki, kd = self.table
         return np.interp(setpoint_pa, p, kp), np.interp(setpoint_pa, p, ki), np.interp(setpoint_pa, p, kd)
 
     def update(self, setpoint_pa: np.ndarray, measured_pa: np.ndarray, *,
                schedule_pa: np.ndarray | None = None) -> np.ndarray:
         """Schedule on ``schedule_pa`` (N,) Pa (default: the setpoint), then one PID sample on
-        the error ``setpoint_pa - measured_pa`` -> current (N,) A."""
-        on = setpoint_pa if schedule_pa is None else schedule_pa
-        p, kp, ki, kd = self._table
-        _interp_into(on, p, kp, self.pid.kp)
-        _interp_into(on, p, ki, self.pid.ki)
-        _interp_into(on, p, kd, self.pid.kd)
+        the error ``setpoint_pa - measured_pa`` -> current (N,) A; all float64."""
+        _schedule_kernel(self.table, self.pid.state, setpoint_pa if schedule_pa is None else schedule_pa)
         return self.pid.update(setpoint_pa, measured_pa)
 
     @property

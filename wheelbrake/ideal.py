@@ -6,9 +6,12 @@ import dataclasses
 from typing import Sequence
 
 import numpy as np
+from numba import njit
 
 from wheelbrake.bank import StepClock
-from wheelbrake.faults import FaultMonitor, FaultSchedule, FaultSpec, MonitorParams, PressureSensor
+from wheelbrake.clipping import clip_array_bounds
+from wheelbrake.faults import (MASK_DRIVE_OK, MASK_MOVABLE, FaultMonitor, FaultSchedule, FaultSpec, MonitorParams,
+                               PressureSensor, monitor_corner, sense)
 from wheelbrake.parameters import quantity
 
 
@@ -17,6 +20,19 @@ class IdealParams:
     """One corner of the ideal actuator."""
 
     max_pressure: float = quantity("Pa", gt=0.0, doc="highest pressure the actuator delivers")
+
+
+@njit(cache=True)
+def _step_kernel(setpoint_in, setpoint, pressure, max_pressure, masks, bias, reading, limits, timers, fault, dt):
+    """One step of every corner: (N,) arrays in Pa (``masks``, ``timers``: wheelbrake.faults)."""
+    for c in range(pressure.shape[0]):
+        setpoint[c] = setpoint_in[c]
+        if masks[MASK_MOVABLE, c]:
+            target = clip_array_bounds(setpoint[c], 0.0, max_pressure[c])
+            pressure[c] = target * (1.0 if masks[MASK_DRIVE_OK, c] else 0.0)
+    sense(masks, bias, pressure, reading)
+    for c in range(pressure.shape[0]):
+        monitor_corner(masks, limits, timers, fault, c, setpoint[c], reading[c], reading[c], False, dt)
 
 
 class IdealBank:
@@ -36,7 +52,6 @@ class IdealBank:
         self.monitor = FaultMonitor(monitor, self.schedule)
         self.pressure_pa = np.zeros(self.n_corners)
         self.setpoint_pa = np.zeros(self.n_corners)
-        self._target = np.zeros(self.n_corners)
         self.clock = StepClock()
         self._signals = {"setpoint_pa": self.setpoint_pa, "pressure_pa": self.pressure_pa,
                          "measured_pressure_pa": self.sensor.reading_pa}
@@ -47,15 +62,16 @@ class IdealBank:
         return self.monitor.fault
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
-        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
-        self.clock.tick(dt)
-        s = self.schedule
-        s.advance(self.clock.start_s)
-        np.copyto(self.setpoint_pa, setpoint_pa)
-        np.clip(self.setpoint_pa, 0.0, self.max_pressure_pa, out=self._target)
-        self._target *= s.drive_ok
-        np.copyto(self.pressure_pa, self._target, where=s.movable)
-        self.monitor.update(self.setpoint_pa, self.sensor.sample(self.pressure_pa), dt)
+        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
+        clock, s, m = self.clock, self.schedule, self.monitor
+        if dt != clock.dt:
+            clock.bind(dt)
+        start_s = clock.steps * dt
+        clock.steps += 1
+        if start_s >= s.next_onset_s:
+            s.advance(start_s)
+        _step_kernel(setpoint_pa, self.setpoint_pa, self.pressure_pa, self.max_pressure_pa, s.masks,
+                     s.sensor_bias_pa, self.sensor.reading_pa, m.limits, m.timers, m.fault, dt)
         return self.pressure_pa
 
     def signals(self) -> dict[str, np.ndarray]:

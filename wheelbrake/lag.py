@@ -13,10 +13,17 @@ import dataclasses
 from typing import Sequence
 
 import numpy as np
+from numba import njit
 
 from wheelbrake.bank import StepClock
-from wheelbrake.faults import FaultMonitor, FaultSchedule, FaultSpec, MonitorParams, PressureSensor
+from wheelbrake.clipping import clip_array_bounds
+from wheelbrake.faults import (MASK_DRIVE_OK, MASK_MOVABLE, FaultMonitor, FaultSchedule, FaultSpec, MonitorParams,
+                               PressureSensor, monitor_corner, sense)
 from wheelbrake.parameters import quantity
+
+#: Rows of the per-corner coefficient array (COEF_COUNT, N) of the kernel.
+COEF_MAX_PRESSURE, COEF_GAIN, COEF_MAX_CHANGE, COEF_MIN_CHANGE = range(4)
+COEF_COUNT = 4
 
 
 @dataclasses.dataclass(frozen=True)
@@ -28,6 +35,30 @@ class LagParams:
     max_pressure: float = quantity("Pa", gt=0.0, doc="highest pressure the actuator delivers")
     limit_rate: bool = dataclasses.field(metadata={"doc": "apply max_rate"})
     max_rate: float = quantity("Pa/s", gt=0.0, doc="rate limit |dp/dt| when limit_rate")
+
+
+@njit(cache=True)
+def _step_kernel(setpoint_in, setpoint, pressure, coef, line, delay_steps, head, masks, bias, reading, limits,
+                 timers, fault, dt):
+    """One step of every corner: pressures (N,) Pa, ``coef`` (COEF_COUNT, N), delay ``line``
+    (L, N) Pa written at row ``head``, ``delay_steps`` (N,) int (``masks``, ``timers``:
+    wheelbrake.faults)."""
+    length = line.shape[0]
+    for c in range(pressure.shape[0]):
+        setpoint[c] = setpoint_in[c]
+        # delay line: write the newest clipped setpoint, read each corner's delayed one
+        newest = clip_array_bounds(setpoint[c], 0.0, coef[COEF_MAX_PRESSURE, c])
+        line[head, c] = newest * (1.0 if masks[MASK_DRIVE_OK, c] else 0.0)
+        row = head - delay_steps[c]
+        if row < 0:
+            row += length
+        # lag, rate limit, stuck corners keep their pressure
+        change = (line[row, c] - pressure[c]) * coef[COEF_GAIN, c]
+        change = clip_array_bounds(change, coef[COEF_MIN_CHANGE, c], coef[COEF_MAX_CHANGE, c])
+        pressure[c] += change * (1.0 if masks[MASK_MOVABLE, c] else 0.0)
+    sense(masks, bias, pressure, reading)
+    for c in range(pressure.shape[0]):
+        monitor_corner(masks, limits, timers, fault, c, setpoint[c], reading[c], reading[c], False, dt)
 
 
 class LagBank:
@@ -50,9 +81,6 @@ class LagBank:
         self.monitor = FaultMonitor(monitor, self.schedule)
         self.pressure_pa = np.zeros(n)
         self.setpoint_pa = np.zeros(n)
-        self._change = np.zeros(n)
-        self._delayed = np.zeros(n)
-        self._index = np.zeros(n, dtype=np.int64)
         self.clock = StepClock()
         self._signals = {"setpoint_pa": self.setpoint_pa, "pressure_pa": self.pressure_pa,
                          "measured_pressure_pa": self.sensor.reading_pa}
@@ -64,43 +92,29 @@ class LagBank:
 
     def _bind_step(self, dt: float) -> None:
         """Fix the step: delay line length, per-corner delays and the lag factor."""
-        n = self.n_corners
+        self.clock.bind(dt)
         self._delay_steps = np.rint(self.dead_time_s / dt).astype(np.int64)
-        self._length = int(self._delay_steps.max()) + 1
-        self._line = np.zeros(self._length * n)
-        self._slots = [self._line[k * n:(k + 1) * n] for k in range(self._length)]  # views, one per step
-        self._column = np.arange(n, dtype=np.int64)
+        self._line = np.zeros((int(self._delay_steps.max()) + 1, self.n_corners))
         self._head = 0
-        self._gain = -np.expm1(-dt / self.time_constant_s)
-        self._max_change = self.max_rate_pa_s * dt
-        self._min_change = -self._max_change
+        self._coef = np.zeros((COEF_COUNT, self.n_corners))
+        self._coef[COEF_MAX_PRESSURE] = self.max_pressure_pa
+        self._coef[COEF_GAIN] = -np.expm1(-dt / self.time_constant_s)
+        self._coef[COEF_MAX_CHANGE] = self.max_rate_pa_s * dt
+        self._coef[COEF_MIN_CHANGE] = -self._coef[COEF_MAX_CHANGE]
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
-        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
-        if self.clock.tick(dt):
+        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
+        clock, s, m = self.clock, self.schedule, self.monitor
+        if dt != clock.dt:
             self._bind_step(dt)
-        s = self.schedule
-        s.advance(self.clock.start_s)
-        n = self.n_corners
-        np.copyto(self.setpoint_pa, setpoint_pa)
-        # delay line: write the newest clipped setpoint, read each corner's delayed one
+        start_s = clock.steps * dt
+        clock.steps += 1
+        if start_s >= s.next_onset_s:
+            s.advance(start_s)
         head = self._head
-        line = self._slots[head]
-        np.clip(self.setpoint_pa, 0.0, self.max_pressure_pa, out=line)
-        line *= s.drive_ok
-        np.subtract(head, self._delay_steps, out=self._index)
-        np.mod(self._index, self._length, out=self._index)
-        self._index *= n
-        self._index += self._column
-        np.take(self._line, self._index, out=self._delayed)
-        self._head = (head + 1) % self._length
-        # lag, rate limit, stuck corners keep their pressure
-        np.subtract(self._delayed, self.pressure_pa, out=self._change)
-        self._change *= self._gain
-        np.clip(self._change, self._min_change, self._max_change, out=self._change)
-        self._change *= s.movable
-        self.pressure_pa += self._change
-        self.monitor.update(self.setpoint_pa, self.sensor.sample(self.pressure_pa), dt)
+        _step_kernel(setpoint_pa, self.setpoint_pa, self.pressure_pa, self._coef, self._line, self._delay_steps,
+                     head, s.masks, s.sensor_bias_pa, self.sensor.reading_pa, m.limits, m.timers, m.fault, dt)
+        self._head = head + 1 if head + 1 < self._line.shape[0] else 0
         return self.pressure_pa
 
     def signals(self) -> dict[str, np.ndarray]:

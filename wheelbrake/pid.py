@@ -18,6 +18,53 @@ jump the output. Vectorised over N corners; gains are (N,) arrays.
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
+
+from wheelbrake.clipping import clip_array_bounds
+
+#: Rows of :attr:`DiscretePID.state` (PID_STATE_COUNT, N) and entries of its ``settings``.
+PID_KP, PID_KI, PID_KD, PID_INTEGRAL, PID_FILTER, PID_CURRENT, PID_UPPER, PID_LOWER = range(8)
+PID_STATE_COUNT = 8
+PID_FILTER_COEFFICIENT, PID_SAMPLE_TIME, PID_CLAMPING, PID_INVERSE_TRACKING_TIME = range(4)
+PID_SETTING_COUNT = 4
+
+
+@njit(cache=True)
+def pid_corner(state, settings, c, setpoint, measured):
+    """One sample of corner ``c``: error ``setpoint - measured`` (Pa) -> current command (A),
+    returned and written into ``state`` (PID_STATE_COUNT, N) with the integrator and filter."""
+    ts, nf = settings[PID_SAMPLE_TIME], settings[PID_FILTER_COEFFICIENT]
+    e = setpoint - measured
+    # filtered derivative D = N (Kd e - F)
+    d = (state[PID_KD, c] * e - state[PID_FILTER, c]) * nf
+    # unsaturated and saturated output
+    u = state[PID_KP, c] * e + state[PID_INTEGRAL, c] + d
+    current = clip_array_bounds(u, state[PID_LOWER, c], state[PID_UPPER, c])
+    state[PID_CURRENT, c] = current
+    # state updates (forward Euler)
+    state[PID_FILTER, c] += d * ts
+    if settings[PID_CLAMPING] != 0.0:
+        # integrate unless saturated with the error pushing further out (gains >= 0)
+        free = u == current or u * e <= 0.0
+        state[PID_INTEGRAL, c] += state[PID_KI, c] * e * ts * (1.0 if free else 0.0)
+    else:
+        state[PID_INTEGRAL, c] += (state[PID_KI, c] * e + (current - u) * settings[PID_INVERSE_TRACKING_TIME]) * ts
+    return current
+
+
+@njit(cache=True)
+def pid_preset(state, c, current):
+    """Bumpless start of corner ``c`` from ``current`` (A): the integrator takes it, the
+    derivative filter is cleared."""
+    state[PID_INTEGRAL, c] = current
+    state[PID_FILTER, c] = 0.0
+    state[PID_CURRENT, c] = current
+
+
+@njit(cache=True)
+def _update_kernel(state, settings, setpoint, measured):
+    for c in range(setpoint.shape[0]):
+        pid_corner(state, settings, c, setpoint[c], measured[c])
 
 
 class DiscretePID:
@@ -26,7 +73,9 @@ class DiscretePID:
     ``kp`` (A/Pa), ``ki`` (A/(Pa s)), ``kd`` (A s/Pa): (N,) arrays, writable between samples.
     ``filter_coefficient`` N (1/s), ``current_limit`` i_max (A, (N,) or scalar),
     ``anti_windup`` ``"clamping"`` | ``"back-calculation"`` with ``tracking_time_s`` T_t.
-    State: ``integral_a``, ``filter_a``, ``current_a`` (N,).
+    State: ``integral_a``, ``filter_a``, ``current_a`` (N,). The gains, state and limits are
+    rows of ``state`` (PID_STATE_COUNT, N), the scalars ``settings`` (order ``PID_*``), for
+    the kernels.
     """
 
     def __init__(self, *, n_corners: int, sample_time_s: float, kp: float, ki: float, kd: float,
@@ -39,20 +88,22 @@ class DiscretePID:
                              ">= 2: the forward-Euler derivative filter is unstable")
         n = self.n_corners = n_corners
         self.sample_time_s = sample_time_s
-        self.kp, self.ki, self.kd = np.full(n, kp, float), np.full(n, ki, float), np.full(n, kd, float)
+        self.state = np.zeros((PID_STATE_COUNT, n))
+        self.kp, self.ki, self.kd = self.state[PID_KP], self.state[PID_KI], self.state[PID_KD]
+        self.kp[:], self.ki[:], self.kd[:] = kp, ki, kd
         self.filter_coefficient = filter_coefficient
-        self.current_limit_a = np.broadcast_to(np.asarray(current_limit, float), (n,)).copy()
-        self._lower_limit_a = -self.current_limit_a
+        self.current_limit_a = self.state[PID_UPPER]
+        self.current_limit_a[:] = np.broadcast_to(np.asarray(current_limit, float), (n,))
+        self._lower_limit_a = self.state[PID_LOWER]
+        np.negative(self.current_limit_a, out=self._lower_limit_a)
         self.anti_windup = anti_windup
         self.tracking_time_s = tracking_time_s
-        self.integral_a = np.zeros(n)
-        self.filter_a = np.zeros(n)
-        self.current_a = np.zeros(n)
-        self._e = np.zeros(n)
-        self._d = np.zeros(n)
-        self._u = np.zeros(n)
-        self._free = np.zeros(n, dtype=bool)
-        self._mask = np.zeros(n, dtype=bool)
+        self.settings = np.zeros(PID_SETTING_COUNT)
+        self.settings[[PID_FILTER_COEFFICIENT, PID_SAMPLE_TIME, PID_CLAMPING, PID_INVERSE_TRACKING_TIME]] = (
+            filter_coefficient, sample_time_s, anti_windup == "clamping", 1.0 / tracking_time_s)
+        self.integral_a = self.state[PID_INTEGRAL]
+        self.filter_a = self.state[PID_FILTER]
+        self.current_a = self.state[PID_CURRENT]
 
     def reset(self) -> None:
         for a in (self.integral_a, self.filter_a, self.current_a):
@@ -66,37 +117,6 @@ class DiscretePID:
         np.copyto(self.current_a, current_a, where=where)
 
     def update(self, setpoint_pa: np.ndarray, measured_pa: np.ndarray) -> np.ndarray:
-        """One sample: error P_d - P (N,) Pa -> motor current command (N,) A."""
-        ts, nf = self.sample_time_s, self.filter_coefficient
-        e, d, u = self._e, self._d, self._u
-        np.subtract(setpoint_pa, measured_pa, out=e)
-        # filtered derivative D = N (Kd e - F)
-        np.multiply(self.kd, e, out=d)
-        d -= self.filter_a
-        d *= nf
-        # unsaturated and saturated output
-        np.multiply(self.kp, e, out=u)
-        u += self.integral_a
-        u += d
-        np.clip(u, self._lower_limit_a, self.current_limit_a, out=self.current_a)
-        # state updates (forward Euler)
-        d *= ts
-        self.filter_a += d
-        if self.anti_windup == "clamping":
-            # integrate unless saturated with the error pushing further out
-            np.equal(u, self.current_a, out=self._free)
-            np.multiply(u, e, out=d)  # sign test u * e > 0: same direction (gains >= 0)
-            np.less_equal(d, 0.0, out=self._mask)
-            self._free |= self._mask
-            np.multiply(self.ki, e, out=d)
-            d *= ts
-            d *= self._free
-            self.integral_a += d
-        else:
-            np.multiply(self.ki, e, out=d)
-            np.subtract(self.current_a, u, out=u)
-            u *= 1.0 / self.tracking_time_s
-            d += u
-            d *= ts
-            self.integral_a += d
+        """One sample: error P_d - P (N,) Pa (float64) -> motor current command (N,) A."""
+        _update_kernel(self.state, self.settings, setpoint_pa, measured_pa)
         return self.current_a

@@ -13,9 +13,9 @@ Two forms:
 - :func:`rhs`: the pure right-hand side f(t, x, u, p) of one corner for ``solve_ivp``, with the
   full (mass-spring-damper) or quasi-static caliper, states named by :class:`StateIndex`.
 
-Speed (2-core machine): one step of 4 corners costs about 1.7-2.7 us through this numba kernel
-(benchmarks/actuator.py), against about 41 us for the same step written with numpy array
-operations on (4,) arrays, hence the kernel.
+Speed (2-core machine): one step of 4 corners costs about 1.1 us through this numba kernel
+(benchmarks/actuator.py; the state packed in one array, 6 arguments: 1.75 us with 15), against
+about 41 us for the same step written with numpy array operations on (4,) arrays, hence the kernel.
 """
 
 from __future__ import annotations
@@ -61,6 +61,11 @@ COL_LOOP_BANDWIDTH = 25  # rad/s
 COL_MAX_PRESSURE = 26  # Pa
 COL_MAX_SPEED = 27  # rad/s
 COL_COUNT = 28
+
+#: Rows of the bank's state array (STATE_COUNT, N) (:attr:`PlantBank.state`).
+(STATE_MOTOR_ANGLE, STATE_MOTOR_SPEED, STATE_CURRENT, STATE_PRESSURE, STATE_X_ACT, STATE_ECCENTRIC_ANGLE,
+ STATE_FRICTION_TORQUE) = range(7)
+STATE_COUNT = 7
 
 
 class StateIndex:
@@ -155,17 +160,21 @@ def _drive_current(co, command, previous, speed, dt):
 
 
 @njit(cache=True)
-def _quasi_static_pressure(co, x, knot_volume, knot_pressure, count, last_compliance):
+def quasi_static_pressure(co, x, table):
+    """Pressure (Pa) at push-rod travel ``x`` (m) of one corner: coefficient row ``co``, P-V
+    curve row ``table`` (see :func:`_curves`)."""
     x_eff = hydraulics.effective_displacement(x, co[COL_INITIAL_DISPLACEMENT], co[COL_GAP_OFFSET])
-    return hydraulics.pressure_from_volume(co[COL_AREA_ACT] * x_eff, knot_volume, knot_pressure, count,
-                                           last_compliance)
+    count = int(table[CURVE_COUNT])
+    return hydraulics.pressure_from_volume(co[COL_AREA_ACT] * x_eff, table[CURVE_KNOTS:CURVE_KNOTS + count],
+                                           table[CURVE_KNOTS + count:CURVE_KNOTS + 2 * count], count,
+                                           table[CURVE_LAST_COMPLIANCE])
 
 
 @njit(cache=True)
-def _pressure_kernel(coef, knot_volume, knot_pressure, knot_count, last_compliance, x_act, out):
+def pressure_kernel(coef, table, x_act, out):
+    """Quasi-static pressure (N,) Pa of every corner at push-rod travel ``x_act`` (N,) m, into ``out``."""
     for c in range(coef.shape[0]):
-        out[c] = _quasi_static_pressure(coef[c], x_act[c], knot_volume[c], knot_pressure[c], knot_count[c],
-                                        last_compliance[c])
+        out[c] = quasi_static_pressure(coef[c], x_act[c], table[c])
 
 
 #: Kernel status codes.
@@ -173,9 +182,13 @@ OK, NOT_FINITE, OVERSPEED, OVERPRESSURE = 0, 1, 2, 3
 
 
 @njit(cache=True)
-def _step_kernel(coef, knot_volume, knot_pressure, knot_count, last_compliance, command, dt,
-                 phi, omega, current, pressure, x_act, theta, stuck, friction_torque):
-    """Advance every corner by dt (s) in place; returns (status, corner)."""
+def step_kernel(coef, table, state, stuck, command, dt):
+    """Advance every corner by dt (s) in place: ``coef`` (N, COL_COUNT), P-V ``table`` (N, K),
+    ``state`` (STATE_COUNT, N), ``stuck`` (N,) bool, commanded current (N,) A. Returns
+    (status, corner): the first corner that went unphysical stops the step there."""
+    phi, omega, current = state[STATE_MOTOR_ANGLE], state[STATE_MOTOR_SPEED], state[STATE_CURRENT]
+    pressure, x_act, theta = state[STATE_PRESSURE], state[STATE_X_ACT], state[STATE_ECCENTRIC_ANGLE]
+    friction_torque = state[STATE_FRICTION_TORQUE]
     for c in range(coef.shape[0]):
         co = coef[c]
         speed = omega[c]
@@ -188,8 +201,7 @@ def _step_kernel(coef, knot_volume, knot_pressure, knot_count, last_compliance, 
         new_phi = phi[c] + dt * new_speed
         new_theta = co[COL_RATIO] * new_phi
         new_x, _, _ = _kinematics(co, new_theta)
-        p = _quasi_static_pressure(co, new_x, knot_volume[c], knot_pressure[c], knot_count[c],
-                                   last_compliance[c])
+        p = quasi_static_pressure(co, new_x, table[c])
         phi[c] = new_phi
         omega[c] = new_speed
         current[c] = i
@@ -221,17 +233,23 @@ def _as_list(params: ActuatorParams | Sequence[ActuatorParams], n_corners: int) 
     return items
 
 
-def _curves(items: list[ActuatorParams], *, caliper: str) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+#: Layout of a P-V curve row of :attr:`PlantBank.table`: knot count, final compliance
+#: (m^3/Pa), then the count volumes (m^3) and the count pressures (Pa).
+CURVE_COUNT, CURVE_LAST_COMPLIANCE, CURVE_KNOTS = 0, 1, 2
+
+
+def _curves(items: list[ActuatorParams], *, caliper: str) -> np.ndarray:
+    """(N, CURVE_KNOTS + 2 K) P-V curve rows of ``items`` (K: the most knots of any corner)."""
     curves = [hydraulics.compliance_curve(p, caliper=caliper) for p in items]
     width = max(len(c.volume) for c in curves)
-    volume = np.zeros((len(items), width))
-    pressure = np.zeros((len(items), width))
+    table = np.zeros((len(items), CURVE_KNOTS + 2 * width))
     for k, c in enumerate(curves):
-        volume[k, : len(c.volume)] = c.volume
-        pressure[k, : len(c.pressure)] = c.pressure
-    count = np.array([len(c.volume) for c in curves], dtype=np.int64)
-    last = np.array([c.last_compliance for c in curves])
-    return volume, pressure, count, last
+        count = len(c.volume)
+        table[k, CURVE_COUNT] = count
+        table[k, CURVE_LAST_COMPLIANCE] = c.last_compliance
+        table[k, CURVE_KNOTS:CURVE_KNOTS + count] = c.volume
+        table[k, CURVE_KNOTS + count:CURVE_KNOTS + 2 * count] = c.pressure
+    return table
 
 
 class PlantBank:
@@ -239,24 +257,26 @@ class PlantBank:
 
     State: ``motor_angle_rad`` (phi), ``motor_speed_rad_s`` (omega), ``current_a`` (actual motor
     current), ``pressure_pa``, ``x_act_m`` (push-rod travel), ``eccentric_angle_rad`` (theta = n phi),
-    ``stuck`` (stiction holds), ``friction_torque_nm`` (Coulomb friction of the last step).
+    ``friction_torque_nm`` (Coulomb friction of the last step): the rows of ``state``
+    (STATE_COUNT, N) (order ``STATE_*``); ``stuck`` (N,) bool (stiction holds). ``coef``
+    (N, COL_COUNT) and ``table`` (N, K) (quasi-static P-V curves) are what the kernels read.
     """
 
     def __init__(self, params: ActuatorParams | Sequence[ActuatorParams], *, n_corners: int = 1) -> None:
         self.params: tuple[ActuatorParams, ...] = tuple(_as_list(params, n_corners))
         self.n_corners = len(self.params)
         self.coef = np.array([coefficients(p) for p in self.params])
-        self._knot_volume, self._knot_pressure, self._knot_count, self._last = _curves(
-            list(self.params), caliper="quasi-static")
+        self.table = _curves(list(self.params), caliper="quasi-static")
         n = self.n_corners
-        self.motor_angle_rad = np.zeros(n)
-        self.motor_speed_rad_s = np.zeros(n)
-        self.current_a = np.zeros(n)
-        self.pressure_pa = np.zeros(n)
-        self.x_act_m = np.zeros(n)
-        self.eccentric_angle_rad = np.zeros(n)
+        self.state = np.zeros((STATE_COUNT, n))
+        self.motor_angle_rad = self.state[STATE_MOTOR_ANGLE]
+        self.motor_speed_rad_s = self.state[STATE_MOTOR_SPEED]
+        self.current_a = self.state[STATE_CURRENT]
+        self.pressure_pa = self.state[STATE_PRESSURE]
+        self.x_act_m = self.state[STATE_X_ACT]
+        self.eccentric_angle_rad = self.state[STATE_ECCENTRIC_ANGLE]
+        self.friction_torque_nm = self.state[STATE_FRICTION_TORQUE]
         self.stuck = np.ones(n, dtype=np.bool_)
-        self.friction_torque_nm = np.zeros(n)
         self.time_s = 0.0
         self._signals = {
             "motor_angle_rad": self.motor_angle_rad,
@@ -271,8 +291,7 @@ class PlantBank:
 
     def reset(self) -> None:
         """At rest at the start angle (theta = 0), stuck; pressure from the x_0 offset (0 if none)."""
-        for array in self._signals.values():
-            array[:] = 0.0
+        self.state[:] = 0.0
         self.stuck[:] = True
         self.time_s = 0.0
         self.pressure_at(self.x_act_m, out=self.pressure_pa)
@@ -280,8 +299,7 @@ class PlantBank:
     def pressure_at(self, x_act_m: np.ndarray, *, out: np.ndarray) -> np.ndarray:
         """Quasi-static pressure (Pa) each corner's push-rod travel ``x_act_m`` (N,) m implies,
         written into ``out`` (N,), which is returned (no allocation)."""
-        _pressure_kernel(self.coef, self._knot_volume, self._knot_pressure, self._knot_count, self._last,
-                         x_act_m, out)
+        pressure_kernel(self.coef, self.table, x_act_m, out)
         return out
 
     def step(self, current_cmd_a: np.ndarray, dt: float) -> np.ndarray:
@@ -292,16 +310,14 @@ class PlantBank:
         """
         if not dt > 0.0:
             raise ValueError(f"dt must be > 0 s, got {dt!r}")
-        status, corner = _step_kernel(
-            self.coef, self._knot_volume, self._knot_pressure, self._knot_count, self._last,
-            current_cmd_a, dt, self.motor_angle_rad, self.motor_speed_rad_s, self.current_a,
-            self.pressure_pa, self.x_act_m, self.eccentric_angle_rad, self.stuck, self.friction_torque_nm)
+        status, corner = step_kernel(self.coef, self.table, self.state, self.stuck, current_cmd_a, dt)
         self.time_s += dt
         if status != OK:
-            self._raise(status, corner)
+            self.fail(status, corner)
         return self.pressure_pa
 
-    def _raise(self, status: int, corner: int) -> None:
+    def fail(self, status: int, corner: int) -> None:
+        """Raise the SimulationError of kernel ``status`` (not OK) at ``corner``."""
         where = f"corner {corner} ({self.params[corner].name})"
         if status == NOT_FINITE:
             raise SimulationError(self.time_s, "state", f"{where}: non-finite value "

@@ -21,11 +21,19 @@ import math
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
+from wheelbrake.clipping import clip_scalar_bounds
 from wheelbrake.parameters import load, quantity
 from wheelbrake.paths import CONTROLLERS_DIR, model_file
 
 DEFAULT_FILE = CONTROLLERS_DIR / "reference_filter.toml"
+
+#: Rows of :attr:`ReferenceFilter.state` (4, N) and entries of its ``settings`` (FILTER_SETTING_COUNT,).
+FILTER_PRESSURE, FILTER_RATE, FILTER_ACCELERATION, FILTER_LIMITED = range(4)
+(FILTER_F11, FILTER_F12, FILTER_F21, FILTER_F22, FILTER_G1, FILTER_G2, FILTER_MAX_STEP, FILTER_MAX_PRESSURE,
+ FILTER_W2, FILTER_TWO_W) = range(10)
+FILTER_SETTING_COUNT = 10
 
 
 @dataclasses.dataclass(frozen=True)
@@ -72,10 +80,35 @@ def smoothstep(t: np.ndarray, params: SmoothStepParams) -> tuple[np.ndarray, np.
     return value, np.where(clipped, 0.0, rate), np.where(clipped, 0.0, accel)
 
 
+@njit(cache=True)
+def filter_corner(settings, state, c, setpoint):
+    """Advance corner ``c`` of the filter ``state`` (4, N) one sample towards ``setpoint`` (Pa)."""
+    max_step = settings[FILTER_MAX_STEP]
+    u = state[FILTER_LIMITED, c]
+    du = clip_scalar_bounds(setpoint, 0.0, settings[FILTER_MAX_PRESSURE]) - u
+    u += clip_scalar_bounds(du, -max_step, max_step)
+    r, v = state[FILTER_PRESSURE, c], state[FILTER_RATE, c]
+    new_r = r * settings[FILTER_F11] + v * settings[FILTER_F12] + u * settings[FILTER_G1]
+    new_v = v * settings[FILTER_F22] + r * settings[FILTER_F21] + u * settings[FILTER_G2]
+    state[FILTER_LIMITED, c] = u
+    state[FILTER_PRESSURE, c] = new_r
+    state[FILTER_RATE, c] = new_v
+    # r_ddot at the new instant, with u as it will be held over the next sample
+    state[FILTER_ACCELERATION, c] = (u - new_r) * settings[FILTER_W2] - new_v * settings[FILTER_TWO_W]
+
+
+@njit(cache=True)
+def _update_kernel(settings, state, setpoint):
+    for c in range(setpoint.shape[0]):
+        filter_corner(settings, state, c, setpoint[c])
+
+
 class ReferenceFilter:
     """The setpoint filter for N corners, advanced once per controller sample.
 
-    ``pressure_pa``, ``rate_pa_s``, ``acceleration_pa_s2``: (N,) arrays, updated in place.
+    ``pressure_pa``, ``rate_pa_s``, ``acceleration_pa_s2``: (N,) arrays, updated in place; with
+    the rate-limited input ``limited_pa`` they are the rows of ``state`` (4, N) (``FILTER_*``),
+    the transition coefficients ``settings``, for the kernels.
     """
 
     def __init__(self, params: FilterParams, n_corners: int, sample_time_s: float) -> None:
@@ -85,38 +118,22 @@ class ReferenceFilter:
         self.sample_time_s = sample_time_s
         w, ts = params.natural_frequency, sample_time_s
         decay = math.exp(-w * ts)
-        self._phi = ((1.0 + w * ts) * decay, ts * decay, -w * w * ts * decay, (1.0 - w * ts) * decay)
-        self._gamma = (1.0 - (1.0 + w * ts) * decay, w * w * ts * decay)
-        self._max_step = params.max_rate * ts
-        self.pressure_pa = np.zeros(n_corners)
-        self.rate_pa_s = np.zeros(n_corners)
-        self.acceleration_pa_s2 = np.zeros(n_corners)
-        self.limited_pa = np.zeros(n_corners)
-        self._work = np.zeros(n_corners)
-        self._old_r = np.zeros(n_corners)
+        self.settings = np.zeros(FILTER_SETTING_COUNT)
+        self.settings[[FILTER_F11, FILTER_F12, FILTER_F21, FILTER_F22, FILTER_G1, FILTER_G2, FILTER_MAX_STEP,
+                       FILTER_MAX_PRESSURE, FILTER_W2, FILTER_TWO_W]] = (
+            (1.0 + w * ts) * decay, ts * decay, -w * w * ts * decay, (1.0 - w * ts) * decay,
+            1.0 - (1.0 + w * ts) * decay, w * w * ts * decay, params.max_rate * ts, params.max_pressure,
+            w * w, 2.0 * w)
+        self.state = np.zeros((4, n_corners))
+        self.pressure_pa = self.state[FILTER_PRESSURE]
+        self.rate_pa_s = self.state[FILTER_RATE]
+        self.acceleration_pa_s2 = self.state[FILTER_ACCELERATION]
+        self.limited_pa = self.state[FILTER_LIMITED]
 
     def reset(self) -> None:
-        for a in (self.pressure_pa, self.rate_pa_s, self.acceleration_pa_s2, self.limited_pa):
-            a[:] = 0.0
+        self.state[:] = 0.0
 
     def update(self, setpoint_pa: np.ndarray) -> None:
-        """Advance one sample towards ``setpoint_pa`` (N,) Pa; then ``pressure_pa`` etc. hold
-        the reference at the new sample instant."""
-        p, w = self.params, self.params.natural_frequency
-        r, v, a, u, du = self.pressure_pa, self.rate_pa_s, self.acceleration_pa_s2, self.limited_pa, self._work
-        np.clip(setpoint_pa, 0.0, p.max_pressure, out=du)
-        du -= u
-        np.clip(du, -self._max_step, self._max_step, out=du)
-        u += du
-        (f11, f12, f21, f22), (g1, g2) = self._phi, self._gamma
-        np.copyto(self._old_r, r)
-        r *= f11
-        r += np.multiply(v, f12, out=du)
-        r += np.multiply(u, g1, out=du)
-        v *= f22
-        v += np.multiply(self._old_r, f21, out=du)
-        v += np.multiply(u, g2, out=du)
-        # r_ddot at the new instant, with u as it will be held over the next sample
-        np.subtract(u, r, out=a)
-        a *= w * w
-        a -= np.multiply(v, 2.0 * w, out=du)
+        """Advance one sample towards ``setpoint_pa`` (N,) Pa (float64); then ``pressure_pa`` etc.
+        hold the reference at the new sample instant."""
+        _update_kernel(self.settings, self.state, setpoint_pa)

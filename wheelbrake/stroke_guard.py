@@ -40,6 +40,9 @@ from wheelbrake.plant import COL_TORQUE_CONSTANT, StateIndex, motor_balance, pre
 
 DEFAULT_FILE = CONTROLLERS_DIR / "stroke_guard.toml"
 
+#: Rows of :attr:`StrokeGuard.limits` (3, N).
+GUARD_LIMIT_ANGLE, GUARD_DECELERATION, GUARD_CURRENT_LIMIT = range(3)
+
 
 @dataclasses.dataclass(frozen=True)
 class StrokeGuardParams:
@@ -77,22 +80,30 @@ def admissible_acceleration(distance, speed, deceleration, sample_time):
 
 
 @njit(cache=True)
-def _cap_kernel(coef, enabled, limit_angle, deceleration, sample_time, current_limit, phi, theta, omega, pressure,
-                command, exhausted):
-    """Per corner: cap ``command`` (A) at the admissible current (within +-current_limit); flag
-    the corners it cut. Friction and damping that brake forward motion are not counted on."""
+def capped_command(coef, enabled, limits, sample_time, c, phi, theta, omega, pressure, command):
+    """(command A, cut): corner ``c``'s ``command`` capped at the admissible current (within
+    +-current_limit) at motor angle ``phi`` (rad), gearbox angle ``theta`` (rad), speed ``omega``
+    (rad/s) and pressure reading (Pa). Friction and damping that brake forward motion are not
+    counted on. ``coef``, ``enabled`` and ``limits`` as :class:`StrokeGuard` holds them."""
+    if not enabled[c]:
+        return command, False
+    co = coef[c]
+    current_limit = limits[GUARD_CURRENT_LIMIT, c]
+    u_max = admissible_acceleration(limits[GUARD_LIMIT_ANGLE, c] - phi, omega, limits[GUARD_DECELERATION, c],
+                                    sample_time)
+    load, damping, fric, inertia = motor_balance(co, theta, omega, pressure)
+    resisting = damping * omega + fric if omega < 0.0 else 0.0
+    cap = (inertia * u_max + resisting - load) / co[COL_TORQUE_CONSTANT]
+    if command > cap:
+        return (cap if cap > -current_limit else -current_limit), True
+    return command, False
+
+
+@njit(cache=True)
+def _cap_kernel(coef, enabled, limits, sample_time, phi, theta, omega, pressure, command, exhausted):
     for c in range(coef.shape[0]):
-        exhausted[c] = False
-        if not enabled[c]:
-            continue
-        co = coef[c]
-        u_max = admissible_acceleration(limit_angle[c] - phi[c], omega[c], deceleration[c], sample_time)
-        load, damping, fric, inertia = motor_balance(co, theta[c], omega[c], pressure[c])
-        resisting = damping * omega[c] + fric if omega[c] < 0.0 else 0.0
-        cap = (inertia * u_max + resisting - load) / co[COL_TORQUE_CONSTANT]
-        if command[c] > cap:
-            command[c] = cap if cap > -current_limit[c] else -current_limit[c]
-            exhausted[c] = True
+        command[c], exhausted[c] = capped_command(coef, enabled, limits, sample_time, c, phi[c], theta[c], omega[c],
+                                                  pressure[c], command[c])
 
 
 class StrokeGuard:
@@ -100,21 +111,27 @@ class StrokeGuard:
     nominal model: ``model`` parameter sets and their plant coefficient rows ``model_coef``
     (N, wheelbrake.plant.COL_COUNT). ``current_limit_a`` (N,) A is the controller's output limit
     (i_max of the planned deceleration). Ball-screw corners have no dead centre: the guard leaves
-    them alone, as it does every corner with ``enabled=False``. ``exhausted`` (N,) bool: the guard cut the corner's command at the last sample.
+    them alone, as it does every corner with ``enabled=False``. ``exhausted`` (N,) bool: the guard cut the
+    corner's command at the last sample. ``limit_angle_rad``, ``deceleration_rad_s2`` and
+    ``current_limit_a`` (N,) are the rows of ``limits`` (3, N) (``GUARD_*``), for the kernels.
     """
 
     def __init__(self, params: StrokeGuardParams, *, model: Sequence[ActuatorParams], model_coef: np.ndarray,
                  sample_time_s: float, current_limit_a: np.ndarray, enabled: bool = True) -> None:
         self.params = params
         self.sample_time_s = sample_time_s
-        self._coef = model_coef
+        self.coef = model_coef
         eccentric = [p.mechanism.kind == "eccentric" for p in model]
         self.enabled = np.array(eccentric) & enabled
-        self.limit_angle_rad = np.array([(p.mechanism.start_angle - params.margin) / p.gear.ratio if ecc else np.inf
-                                         for p, ecc in zip(model, eccentric)])
-        self.deceleration_rad_s2 = np.array([params.braking_fraction * p.motor.torque_constant * i_max
-                                             / p.derived.inertia_total for p, i_max in zip(model, current_limit_a)])
-        self.current_limit_a = np.asarray(current_limit_a, float)
+        self.limits = np.zeros((3, len(model)))
+        self.limit_angle_rad = self.limits[GUARD_LIMIT_ANGLE]
+        self.limit_angle_rad[:] = [(p.mechanism.start_angle - params.margin) / p.gear.ratio if ecc else np.inf
+                                   for p, ecc in zip(model, eccentric)]
+        self.deceleration_rad_s2 = self.limits[GUARD_DECELERATION]
+        self.deceleration_rad_s2[:] = [params.braking_fraction * p.motor.torque_constant * i_max
+                                       / p.derived.inertia_total for p, i_max in zip(model, current_limit_a)]
+        self.current_limit_a = self.limits[GUARD_CURRENT_LIMIT]
+        self.current_limit_a[:] = current_limit_a
         self.exhausted = np.zeros(len(model), dtype=bool)
 
     def reset(self) -> None:
@@ -125,6 +142,6 @@ class StrokeGuard:
         """Cap ``command_a`` (N,) A in place from the motor angle phi (rad), gearbox angle theta
         (rad), motor speed (rad/s) and pressure reading (Pa), all float64 (N,); returns
         ``exhausted`` (the same array each call)."""
-        _cap_kernel(self._coef, self.enabled, self.limit_angle_rad, self.deceleration_rad_s2, self.sample_time_s,
-                    self.current_limit_a, motor_angle_rad, eccentric_angle_rad, motor_speed_rad_s, pressure_pa, command_a, self.exhausted)
+        _cap_kernel(self.coef, self.enabled, self.limits, self.sample_time_s, motor_angle_rad, eccentric_angle_rad,
+                    motor_speed_rad_s, pressure_pa, command_a, self.exhausted)
         return self.exhausted

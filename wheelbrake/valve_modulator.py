@@ -35,11 +35,21 @@ import numpy as np
 from numba import njit
 
 from wheelbrake.bank import StepClock
-from wheelbrake.faults import FaultMonitor, FaultSchedule, FaultSpec, MonitorParams, PressureSensor
+from wheelbrake.faults import (MASK_DRIVE_OK, MASK_MOVABLE, FaultMonitor, FaultSchedule, FaultSpec, MonitorParams,
+                               PressureSensor, monitor_corner, sense)
 from wheelbrake.parameters import load, quantity
 from wheelbrake.paths import ACTUATORS_DIR, model_file
 
 HOLD, BUILD, DUMP = 0, 1, 2
+
+#: Rows of the channel state array (STATE_COUNT, N) and of the coefficient array (COEF_COUNT, N).
+(STATE_SETPOINT, STATE_PRESSURE, STATE_MASTER, STATE_ACC_VOLUME, STATE_ACC_PRESSURE, STATE_INLET_OPEN,
+ STATE_OUTLET_OPEN, STATE_INLET_CMD, STATE_OUTLET_CMD, STATE_INLET_TIMER, STATE_OUTLET_TIMER,
+ STATE_MODE_SIGNAL) = range(12)
+STATE_COUNT = 12
+(COEF_K_IN, COEF_K_OUT, COEF_COMPLIANCE, COEF_PRECHARGE, COEF_K_ACC, COEF_PUMP, COEF_ENTER, COEF_EXIT,
+ COEF_DELAY) = range(9)
+COEF_COUNT = 9
 
 
 @dataclasses.dataclass(frozen=True)
@@ -71,10 +81,22 @@ def orifice_gain(diameter: float, discharge_coefficient: float, density: float) 
 
 
 @njit(cache=True)
-def _valve_kernel(dt, setpoint, measured, master, pressure, acc_volume, acc_pressure, mode,
-                  inlet_open, outlet_open, inlet_cmd, outlet_cmd, inlet_timer, outlet_timer,
-                  k_in, k_out, compliance, precharge, k_acc, pump, enter, exit_, delay,
-                  drive_ok, movable):
+def _step_kernel(setpoint_in, state, mode, coef, masks, bias, reading, limits, timers, fault, dt):
+    """One step of every channel: ``state`` (STATE_COUNT, N), ``mode`` (N,) int, ``coef``
+    (COEF_COUNT, N); sensor and monitor arrays of wheelbrake.faults."""
+    setpoint, pressure, master = state[STATE_SETPOINT], state[STATE_PRESSURE], state[STATE_MASTER]
+    acc_volume, acc_pressure = state[STATE_ACC_VOLUME], state[STATE_ACC_PRESSURE]
+    inlet_open, outlet_open = state[STATE_INLET_OPEN], state[STATE_OUTLET_OPEN]
+    inlet_cmd, outlet_cmd = state[STATE_INLET_CMD], state[STATE_OUTLET_CMD]
+    inlet_timer, outlet_timer = state[STATE_INLET_TIMER], state[STATE_OUTLET_TIMER]
+    k_in, k_out, compliance = coef[COEF_K_IN], coef[COEF_K_OUT], coef[COEF_COMPLIANCE]
+    precharge, k_acc, pump = coef[COEF_PRECHARGE], coef[COEF_K_ACC], coef[COEF_PUMP]
+    enter, exit_, delay = coef[COEF_ENTER], coef[COEF_EXIT], coef[COEF_DELAY]
+    drive_ok, movable = masks[MASK_DRIVE_OK], masks[MASK_MOVABLE]
+    for c in range(pressure.shape[0]):
+        setpoint[c] = setpoint_in[c]
+    sense(masks, bias, pressure, reading)
+    measured = reading
     for c in range(pressure.shape[0]):
         # valve logic on the reading
         target = setpoint[c]
@@ -145,52 +167,56 @@ def _valve_kernel(dt, setpoint, measured, master, pressure, acc_volume, acc_pres
         v = acc_volume[c] + dt * (q_out - q_pump)
         acc_volume[c] = v if v > 0.0 else 0.0
         acc_pressure[c] = precharge[c] + k_acc[c] * acc_volume[c]
+        state[STATE_MODE_SIGNAL, c] = mode[c]
+    sense(masks, bias, pressure, reading)
+    for c in range(pressure.shape[0]):
+        monitor_corner(masks, limits, timers, fault, c, setpoint[c], reading[c], reading[c], False, dt)
 
 
 class ValveModulatorBank:
     """N modulator channels (see :mod:`wheelbrake.bank` for the interface and the module doc).
 
     ``master_pressure_pa`` (N,) is the master cylinder (pedal) pressure; it starts at the
-    parameter file's ``master_pressure`` and a caller may write it before each step.
+    parameter file's ``master_pressure`` and a caller may write into it (in place) before each step.
     """
 
     def __init__(self, params: Sequence[ValveModulatorParams], *, monitor: MonitorParams,
                  faults: Sequence[FaultSpec] = ()) -> None:
         n = self.n_corners = len(params)
         self.params = tuple(params)
-        col = lambda f: np.array([f(p) for p in params], dtype=float)  # noqa: E731
-        self._k_in = col(lambda p: orifice_gain(p.inlet_diameter, p.discharge_coefficient, p.fluid_density))
-        self._k_out = col(lambda p: orifice_gain(p.outlet_diameter, p.discharge_coefficient, p.fluid_density))
-        self._compliance = col(lambda p: p.caliper_compliance)
-        self._precharge = col(lambda p: p.accumulator_precharge)
-        self._k_acc = col(lambda p: p.accumulator_stiffness)
-        self._pump = col(lambda p: p.pump_flow)
-        self._enter = col(lambda p: p.enter_band)
-        self._exit = col(lambda p: p.exit_band)
-        self._delay = col(lambda p: p.switching_delay)
+        columns = {
+            COEF_K_IN: [orifice_gain(p.inlet_diameter, p.discharge_coefficient, p.fluid_density) for p in params],
+            COEF_K_OUT: [orifice_gain(p.outlet_diameter, p.discharge_coefficient, p.fluid_density) for p in params],
+            COEF_COMPLIANCE: [p.caliper_compliance for p in params],
+            COEF_PRECHARGE: [p.accumulator_precharge for p in params],
+            COEF_K_ACC: [p.accumulator_stiffness for p in params],
+            COEF_PUMP: [p.pump_flow for p in params],
+            COEF_ENTER: [p.enter_band for p in params],
+            COEF_EXIT: [p.exit_band for p in params],
+            COEF_DELAY: [p.switching_delay for p in params],
+        }
+        self._coef = np.zeros((COEF_COUNT, n))
+        for row, values in columns.items():
+            self._coef[row] = values
         self.schedule = FaultSchedule(faults, n)
         self.sensor = PressureSensor(self.schedule)
         self.monitor = FaultMonitor(monitor, self.schedule)
         self.clock = StepClock()
-        self.master_pressure_pa = col(lambda p: p.master_pressure)
-        self.pressure_pa = np.zeros(n)
-        self.setpoint_pa = np.zeros(n)
-        self.accumulator_volume_m3 = np.zeros(n)
-        self.accumulator_pressure_pa = np.zeros(n)
+        self._state = np.zeros((STATE_COUNT, n))
+        self.master_pressure_pa = self._state[STATE_MASTER]
+        self.pressure_pa = self._state[STATE_PRESSURE]
+        self.setpoint_pa = self._state[STATE_SETPOINT]
+        self.accumulator_volume_m3 = self._state[STATE_ACC_VOLUME]
+        self.accumulator_pressure_pa = self._state[STATE_ACC_PRESSURE]
         self.mode = np.zeros(n, dtype=np.int64)
-        self.inlet_open = np.zeros(n)
-        self.outlet_open = np.zeros(n)
-        self._inlet_cmd = np.zeros(n)
-        self._outlet_cmd = np.zeros(n)
-        self._inlet_timer = np.zeros(n)
-        self._outlet_timer = np.zeros(n)
-        self._mode_signal = np.zeros(n)
+        self.inlet_open = self._state[STATE_INLET_OPEN]
+        self.outlet_open = self._state[STATE_OUTLET_OPEN]
         self._signals = {"setpoint_pa": self.setpoint_pa, "pressure_pa": self.pressure_pa,
                          "measured_pressure_pa": self.sensor.reading_pa,
                          "master_pressure_pa": self.master_pressure_pa,
                          "accumulator_pressure_pa": self.accumulator_pressure_pa,
                          "inlet_open": self.inlet_open, "outlet_open": self.outlet_open,
-                         "valve_mode": self._mode_signal}
+                         "valve_mode": self._state[STATE_MODE_SIGNAL]}
         self.reset()
 
     @property
@@ -211,27 +237,20 @@ class ValveModulatorBank:
         self.schedule.reset()
         self.sensor.reset()
         self.monitor.reset()
+        self._state[:] = 0.0
         self.master_pressure_pa[:] = [p.master_pressure for p in self.params]
-        for a in (self.pressure_pa, self.setpoint_pa, self.accumulator_volume_m3, self.inlet_open,
-                  self.outlet_open, self._inlet_cmd, self._outlet_cmd, self._inlet_timer,
-                  self._outlet_timer, self._mode_signal):
-            a[:] = 0.0
         self.mode[:] = HOLD
-        np.copyto(self.accumulator_pressure_pa, self._precharge)
+        np.copyto(self.accumulator_pressure_pa, self._coef[COEF_PRECHARGE])
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
-        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa; return the pressure (N,) Pa."""
-        self.clock.tick(dt)
-        s = self.schedule
-        s.advance(self.clock.start_s)
-        np.copyto(self.setpoint_pa, setpoint_pa)
-        reading = self.sensor.sample(self.pressure_pa)
-        _valve_kernel(dt, self.setpoint_pa, reading, self.master_pressure_pa, self.pressure_pa,
-                      self.accumulator_volume_m3, self.accumulator_pressure_pa, self.mode, self.inlet_open,
-                      self.outlet_open, self._inlet_cmd, self._outlet_cmd, self._inlet_timer,
-                      self._outlet_timer, self._k_in, self._k_out, self._compliance, self._precharge,
-                      self._k_acc, self._pump, self._enter, self._exit, self._delay, s.drive_ok, s.movable)
-        np.copyto(self._mode_signal, self.mode)
-        self.sensor.sample(self.pressure_pa)
-        self.monitor.update(self.setpoint_pa, reading, dt)
+        """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
+        clock, s, m = self.clock, self.schedule, self.monitor
+        if dt != clock.dt:
+            clock.bind(dt)
+        start_s = clock.steps * dt
+        clock.steps += 1
+        if start_s >= s.next_onset_s:
+            s.advance(start_s)
+        _step_kernel(setpoint_pa, self._state, self.mode, self._coef, s.masks, s.sensor_bias_pa,
+                     self.sensor.reading_pa, m.limits, m.timers, m.fault, dt)
         return self.pressure_pa

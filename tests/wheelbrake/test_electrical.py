@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from conftest import replace
+from param_variants import replace
 from wheelbrake import electrical
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.openloop import open_loop

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy.integrate import cumulative_trapezoid
 
-from conftest import replace
+from param_variants import replace
 from wheelbrake import hydraulics, mechanism
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.plant import PlantBank, StateIndex

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import replace
+from param_variants import replace
 from wheelbrake import friction
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.openloop import open_loop

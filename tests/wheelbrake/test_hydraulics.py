@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import BAR, replace
+from param_variants import BAR, replace
 from wheelbrake import hydraulics
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.openloop import static_equilibrium

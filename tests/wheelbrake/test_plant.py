@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import BAR, replace
+from param_variants import BAR, replace
 from wheelbrake.actuator_params import load_actuator_params
 from wheelbrake.errors import SimulationError
 from wheelbrake.openloop import open_loop
