@@ -42,6 +42,7 @@ from vehicle.tire import Tire
 from vehicle.vehicle_params import VehicleParams, load_vehicle, understeer_gradient
 from wheelbrake.bank import build_actuator
 from wheelbrake.errors import SimulationError
+from wheelbrake.valve_modulator import ValveModulatorBank
 
 _CHECK_EVERY = 250  # steps between the buffered-signal checks and progress updates
 
@@ -252,6 +253,8 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
     throttle, driver_dt = speed_control.throttle, rates.driver_dt
     speed = physics_views["speed_mps"]
     bank_step, physics_step, record = bank.step, physics.step, buffers.record
+    # a valve modulator's supply follows the pedal (its master cylinder) and its pump
+    supply_from_pedal = bank.supply_from_pedal if isinstance(bank, ValveModulatorBank) else None
     drive = no_drive
     steer = brake_demand = 0.0
     record(0)
@@ -276,6 +279,8 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
                 measurements = sensors.sample(physics, t, pressure_pa=bank.pressure_pa, actuator_fault=bank.fault,
                                               steer_wheel_angle_rad=steer)
                 np.copyto(setpoint, supervisor.step(measurements, demand))
+                if supply_from_pedal is not None:
+                    supply_from_pedal(brake_demand, setpoint)
                 loop_values[_ECU_TIME] = t
                 ecu_buffers.record(j_ecu)
                 j_ecu += 1

@@ -56,7 +56,8 @@ COEF_COUNT = 9
 class ValveModulatorParams:
     """One wheel channel of the modulator (models/actuators/valve_modulator.toml)."""
 
-    master_pressure: float = quantity("Pa", gt=0.0, doc="P_mc with the pedal held")
+    master_pressure: float = quantity("Pa", gt=0.0, doc="supply with the pedal held; also the return "
+                                      "pump's active-build pressure when the ECU asks more than the pedal gives")
     fluid_density: float = quantity("kg/m^3", gt=0.0)
     discharge_coefficient: float = quantity("1", gt=0.0, max=1.0)
     inlet_diameter: float = quantity("m", gt=0.0)
@@ -176,8 +177,8 @@ def _step_kernel(setpoint_in, state, mode, coef, masks, bias, reading, limits, t
 class ValveModulatorBank:
     """N modulator channels (see :mod:`wheelbrake.bank` for the interface and the module doc).
 
-    ``master_pressure_pa`` (N,) is the master cylinder (pedal) pressure; it starts at the
-    parameter file's ``master_pressure`` and a caller may write into it (in place) before each step.
+    ``master_pressure_pa`` (N,) is each channel's supply pressure; it starts at the parameter file's
+    ``master_pressure`` (pedal held) and :meth:`supply_from_pedal` sets it from the driver's pedal.
     """
 
     def __init__(self, params: Sequence[ValveModulatorParams], *, monitor: MonitorParams,
@@ -241,6 +242,16 @@ class ValveModulatorBank:
         self.master_pressure_pa[:] = [p.master_pressure for p in self.params]
         self.mode[:] = HOLD
         np.copyto(self.accumulator_pressure_pa, self._coef[COEF_PRECHARGE])
+
+    def supply_from_pedal(self, pedal_pa: float, setpoint_pa: np.ndarray) -> None:
+        """Set each channel's supply from the master cylinder pressure ``pedal_pa`` (Pa) of the
+        driver's pedal: a healthy channel asked for more than the pedal gives (ESC braking a wheel
+        without the pedal) is fed by the return pump's active build at the file's master_pressure;
+        a faulted channel (solenoids de-energised, inlet open) sees the pedal alone."""
+        supply = self.master_pressure_pa
+        for c in range(self.n_corners):
+            active = setpoint_pa[c] > pedal_pa and not self.monitor.fault[c]
+            supply[c] = max(self.params[c].master_pressure, pedal_pa) if active else pedal_pa
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
         """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""

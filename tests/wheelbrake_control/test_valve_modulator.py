@@ -57,3 +57,30 @@ def test_stuck_valves_freeze_and_bits_repeat():
     sig = a[3].signals()
     assert sig["inlet_open"][0] == 1.0 and sig["outlet_open"][0] == 0.0  # frozen building at onset
     assert a[1][-1] == pytest.approx(150 * BAR, rel=1e-3) and a[3].fault[0]  # tracking monitor
+
+
+def test_supply_follows_the_pedal_and_the_pump_builds_for_esc():
+    """Pedal 60 bar: a channel asked for 40 bar reaches it from the pedal; one asked for 100 bar (ESC
+    on top of the pedal) is fed by the pump's active build (150 bar); a dead channel sees the pedal."""
+    bank = build_actuator("valve", params="valve_modulator", n_corners=3,
+                          faults=[FaultSpec(2, "motor-dead", 0.0)])
+    setpoint = np.array([40.0, 100.0, 100.0]) * BAR
+    for _ in range(4000):
+        bank.supply_from_pedal(60 * BAR, setpoint)
+        bank.step(setpoint, DT)
+    assert bank.master_pressure_pa == pytest.approx([60 * BAR, 150 * BAR, 60 * BAR])
+    assert abs(bank.pressure_pa[0] - 40 * BAR) < 4 * BAR
+    assert abs(bank.pressure_pa[1] - 100 * BAR) < 4 * BAR
+    assert bank.pressure_pa[2] == pytest.approx(60 * BAR, rel=1e-3) and bank.fault[2]
+
+
+def test_dead_channel_releases_when_the_pedal_does():
+    bank = build_actuator("valve", params="valve_modulator", n_corners=1,
+                          faults=[FaultSpec(0, "motor-dead", 0.0)])
+    for k in range(4000):
+        pedal = 80 * BAR if k < 2000 else 0.0
+        bank.supply_from_pedal(pedal, np.array([pedal]))
+        bank.step(np.array([pedal]), DT)
+        if k == 1999:
+            assert bank.pressure_pa[0] == pytest.approx(80 * BAR, rel=1e-3)
+    assert bank.pressure_pa[0] == pytest.approx(0.0, abs=1.0)
