@@ -18,6 +18,8 @@ reference speed falls below ``min_speed``. The command is min(request, ABS press
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from stability.ecu_params import AbsRuleParams, AntilockParams
@@ -44,52 +46,70 @@ class RuleAbs:
         self.lock_pressure_pa = np.zeros(4)  # pressure when the last dump began
         self.command_pa = np.zeros(4)
         self._satisfied_s = np.zeros(4)  # how long the request has been at or below the ABS level
+        # per-sample access as plain floats and bools
+        self._threshold_out = memoryview(self.slip_threshold)
+        self._threshold_friction = [math.nan] * 4  # the friction each slip_threshold is for
+        self._command_out = memoryview(self.command_pa)
+        self._active_out = memoryview(self.active)
+        self._phase_out = memoryview(self.phase)
+        self._pressure_out = memoryview(self.pressure_pa)
+        self._lock_out = memoryview(self.lock_pressure_pa)
 
     def update(self, request_pa: np.ndarray, *, measured_pa: np.ndarray, slip: np.ndarray,
                wheel_accel_mps2: np.ndarray, friction: np.ndarray, speed_mps: float) -> np.ndarray:
         """Commands (4,) in Pa; a view. friction (4,): the wheels' friction estimates."""
         p = self.params
         dt = self._dt
+        braking_threshold = self._threshold
         enabled = speed_mps >= self.antilock.min_speed
-        for i in range(4):
-            threshold = p.slip_threshold_factor * self._peak_slip(float(friction[i]))
-            self.slip_threshold[i] = threshold
-            request = float(request_pa[i])
-            if not enabled or request < self._threshold:
-                if self.active[i]:
+        slip_threshold = self._threshold_out
+        seen = self._threshold_friction
+        command, active = self._command_out, self._active_out
+        phases, pressures, lock = self._phase_out, self._pressure_out, self._lock_out
+        slip_list, accel_list = slip.tolist(), wheel_accel_mps2.tolist()
+        for i, (mu, request) in enumerate(zip(friction.tolist(), request_pa.tolist())):
+            if mu != seen[i]:  # lambda_1 follows the friction estimate
+                seen[i] = mu
+                slip_threshold[i] = p.slip_threshold_factor * self._peak_slip(mu)
+            threshold = slip_threshold[i]
+            if not enabled or request < braking_threshold:
+                if active[i]:
                     self._deactivate(i)
-                self.command_pa[i] = request
+                command[i] = request
                 continue
-            s, a = float(slip[i]), float(wheel_accel_mps2[i])
+            s, a = slip_list[i], accel_list[i]
             if s < -threshold and a < p.accel_threshold:
                 phase = DUMP
             elif a < -p.decel_threshold or a > p.accel_threshold:
                 phase = HOLD
             else:
                 phase = BUILD
-            if not self.active[i]:
+            if not active[i]:
                 if phase == BUILD:
-                    self.command_pa[i] = request
+                    command[i] = request
                     continue
-                self.active[i] = True
-                self.pressure_pa[i] = min(float(measured_pa[i]), request)
-                self.lock_pressure_pa[i] = self.pressure_pa[i]
-            pressure = float(self.pressure_pa[i])
+                active[i] = True
+                start = float(measured_pa[i])
+                pressures[i] = request if request < start else start
+                lock[i] = pressures[i]
+            pressure = pressures[i]
             if phase == DUMP:
-                if self.phase[i] != DUMP:
-                    self.lock_pressure_pa[i] = pressure
-                pressure = max(pressure - p.dump_rate * dt, 0.0)
+                if phases[i] != DUMP:
+                    lock[i] = pressure
+                pressure -= p.dump_rate * dt
+                if 0.0 > pressure:
+                    pressure = 0.0
             elif phase == BUILD:
-                fast = pressure < p.build_fast_fraction * float(self.lock_pressure_pa[i])
+                fast = pressure < p.build_fast_fraction * lock[i]
                 pressure += (p.build_fast_rate if fast else p.build_slow_rate) * dt
             if pressure >= request:
                 pressure = request
                 self._satisfied_s[i] += dt
             else:
                 self._satisfied_s[i] = 0.0
-            self.phase[i] = phase
-            self.pressure_pa[i] = pressure
-            self.command_pa[i] = pressure
+            phases[i] = phase
+            pressures[i] = pressure
+            command[i] = pressure
             if self._satisfied_s[i] >= self.antilock.exit_time:
                 self._deactivate(i)
         return self.command_pa
@@ -105,3 +125,4 @@ class RuleAbs:
         for array in (self.active, self.slip_threshold, self.phase, self.pressure_pa,
                       self.lock_pressure_pa, self.command_pa, self._satisfied_s):
             array[:] = 0
+        self._threshold_friction = [math.nan] * 4

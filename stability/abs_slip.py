@@ -33,6 +33,8 @@ of ~40 ms: the difference between a 0.14 s and a 0.04 s lock at a dry -> ice jum
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from stability.ecu_params import AbsSlipParams, AntilockParams
@@ -49,10 +51,8 @@ class SlipAbs:
         self.antilock = antilock
         self._dt = dt
         self._threshold = braking_threshold
-        self._gain = np.asarray(vehicle.brake_torque_per_pa, dtype=float)
         self._radius = vehicle.rolling_radius
         self._inertia_over_radius = vehicle.wheel_spin_inertia / vehicle.rolling_radius
-        self._axle_fraction = np.where(CORNER_FRONT, 1.0, params.rear_target_fraction)
         self.peak_slip = PeakSlipTable(antilock.peak_friction_points, antilock.peak_slip_points)
         self._integral_gain = params.integral_ratio * params.bandwidth**2
         self._dump_factor = params.dump_time / (params.dump_time + dt)  # per sample
@@ -62,6 +62,17 @@ class SlipAbs:
         self.command_pa = np.zeros(4)
         self._satisfied_s = np.zeros(4)
         self._dumped = np.zeros(4, dtype=bool)  # a deep-slip dump happened, slip not yet back
+        # per-sample access as plain floats and bools
+        self._gain_list = [float(g) for g in vehicle.brake_torque_per_pa]  # N m/Pa
+        axle_fraction = np.where(CORNER_FRONT, 1.0, params.rear_target_fraction)
+        self._target_factor = (-params.target_fraction * axle_fraction).tolist()  # kappa* / kappa_peak
+        self._target_out = memoryview(self.target_slip)
+        self._command_out = memoryview(self.command_pa)
+        self._active_out = memoryview(self.active)
+        self._integral_out = memoryview(self.integral)
+        self._dumped_out = memoryview(self._dumped)
+        self._satisfied_out = memoryview(self._satisfied_s)
+        self._target_friction = [math.nan] * 4  # the friction each target_slip was computed for
 
     def update(self, request_pa: np.ndarray, *, measured_pa: np.ndarray, slip: np.ndarray,
                friction: np.ndarray, load_n: np.ndarray, speed_mps: float,
@@ -72,72 +83,103 @@ class SlipAbs:
         last command a later stage lowered (GMA, select-low): their integral does not grow.
         wheel_accel_mps2 (4,): circumferential wheel accelerations; accel_mps2: the car's
         measured longitudinal acceleration."""
+        threshold = self._threshold
+        min_speed = self.antilock.min_speed
+        friction_list = friction.tolist()
+        self._update_targets(friction_list)
+        command, active = self._command_out, self._active_out
+        request_list = request_pa.tolist()
+        r0, r1, r2, r3 = request_list
+        if speed_mps < min_speed or (r0 < threshold and r1 < threshold and r2 < threshold
+                                     and r3 < threshold):  # no wheel braked: ABS passes
+            for i, request in enumerate(request_list):
+                if active[i]:
+                    self._deactivate(i)
+                command[i] = request
+            return self.command_pa
         p = self.params
         dt = self._dt
         floor = p.min_pressure
-        enabled = speed_mps >= self.antilock.min_speed
-        speed = max(speed_mps, self.antilock.min_speed)
-        torque_per_slip = self._inertia_over_radius * speed
-        for i in range(4):
-            mu = float(friction[i])
-            target = -p.target_fraction * self._axle_fraction[i] * self.peak_slip(mu)
-            self.target_slip[i] = target
-            request = float(request_pa[i])
-            if not enabled or request < self._threshold:
-                if self.active[i]:
+        bandwidth, derivative_gain = p.bandwidth, p.derivative_gain
+        activation, deep_slip = p.activation_fraction, p.deep_slip_fraction
+        feedforward_per_grip = p.feedforward_fraction
+        integral_gain, radius = self._integral_gain, self._radius
+        torque_per_slip = self._inertia_over_radius * speed_mps
+        slip_list = slip.tolist()
+        wheel_accel = wheel_accel_mps2.tolist()
+        load = load_n.tolist()
+        target_slip = self._target_out
+        integral_out, dumped_out, satisfied = self._integral_out, self._dumped_out, self._satisfied_out
+        for i, gain in enumerate(self._gain_list):
+            request = request_list[i]
+            if request < threshold:
+                if active[i]:
                     self._deactivate(i)
-                self.command_pa[i] = request
+                command[i] = request
                 continue
-            error = float(slip[i]) - target
+            mu = friction_list[i]
+            target = target_slip[i]
+            kappa = slip_list[i]
+            error = kappa - target
             # slip rate: d/dt (v_w / v - 1) = (a_w - (1 + kappa) a) / v
-            slip_rate = (float(wheel_accel_mps2[i]) - (1.0 + float(slip[i])) * accel_mps2) / speed
-            proportional = p.bandwidth * error + p.derivative_gain * slip_rate  # 1/s
-            gain = float(self._gain[i])
-            feedforward = p.feedforward_fraction * mu * float(load_n[i]) * self._radius
-            if not self.active[i]:
-                if float(slip[i]) > p.activation_fraction * target:
-                    self.command_pa[i] = request
+            slip_rate = (wheel_accel[i] - (1.0 + kappa) * accel_mps2) / speed_mps
+            proportional = bandwidth * error + derivative_gain * slip_rate  # 1/s
+            feedforward = feedforward_per_grip * mu * load[i] * radius
+            if not active[i]:
+                if kappa > activation * target:
+                    command[i] = request
                     continue
-                self.active[i] = True
-                start = min(float(measured_pa[i]), request)
-                self.command_pa[i] = start
-                self.integral[i] = self._integral_for(start * gain, feedforward, proportional,
-                                                      torque_per_slip)
-            integral = float(self.integral[i])
-            torque = feedforward + torque_per_slip * (proportional + self._integral_gain * integral)
+                active[i] = True
+                start = float(measured_pa[i])
+                if request < start:
+                    start = request
+                command[i] = start
+                integral_out[i] = self._integral_for(start * gain, feedforward, proportional,
+                                                     torque_per_slip)
+            integral = integral_out[i]
+            torque = feedforward + torque_per_slip * (proportional + integral_gain * integral)
             pressure = torque / gain
-            if float(slip[i]) < p.deep_slip_fraction * target:
-                dumped = float(self.command_pa[i]) * self._dump_factor
+            if kappa < deep_slip * target:
+                dumped = command[i] * self._dump_factor
                 if pressure > dumped:
-                    pressure = max(dumped, floor)
+                    pressure = floor if floor > dumped else dumped
                     integral = self._integral_for(pressure * gain, feedforward, proportional,
                                                   torque_per_slip) - error * dt
-                    self._dumped[i] = True
-            elif self._dumped[i] and error > 0.0:
-                self._dumped[i] = False
+                    dumped_out[i] = True
+            elif dumped_out[i] and error > 0.0:
+                dumped_out[i] = False
                 if integral < 0.0:
                     integral = 0.0
                     pressure = (feedforward + torque_per_slip * proportional) / gain
             if pressure >= request:
                 pressure = request
-                self._satisfied_s[i] += dt
+                satisfied[i] += dt
                 if error < 0.0:
                     integral += error * dt
             elif pressure <= floor:
                 pressure = floor
-                self._satisfied_s[i] = 0.0
+                satisfied[i] = 0.0
                 if error > 0.0:
                     integral += error * dt
             else:
-                self._satisfied_s[i] = 0.0
+                satisfied[i] = 0.0
                 if error < 0.0 or not limited[i]:
                     integral += error * dt
             if not hold[i]:
-                self.integral[i] = integral
-            self.command_pa[i] = pressure
-            if self._satisfied_s[i] >= self.antilock.exit_time:
+                integral_out[i] = integral
+            command[i] = pressure
+            if satisfied[i] >= self.antilock.exit_time:
                 self._deactivate(i)
         return self.command_pa
+
+    def _update_targets(self, friction: list[float]) -> None:
+        """Target slip of each wheel from its friction estimate (4 floats); recomputed only
+        where the estimate changed since the last sample."""
+        seen = self._target_friction
+        for i, mu in enumerate(friction):
+            if mu != seen[i]:
+                seen[i] = mu
+                self._target_out[i] = self._target_factor[i] * self.peak_slip(mu)
 
     def _integral_for(self, torque: float, feedforward: float, proportional: float,
                       torque_per_slip: float) -> float:
@@ -155,3 +197,4 @@ class SlipAbs:
         for array in (self.active, self.target_slip, self.integral, self.command_pa,
                       self._satisfied_s, self._dumped):
             array[:] = 0
+        self._target_friction = [math.nan] * 4

@@ -26,12 +26,18 @@ class Arbitration:
         self.request_pa = np.zeros(4)
         self.setpoint_pa = np.zeros(4)
         self.source = np.zeros(4)
+        # per-sample writes as plain floats
+        self._request_out = memoryview(self.request_pa)
+        self._setpoint_out = memoryview(self.setpoint_pa)
+        self._source_out = memoryview(self.source)
 
     def request(self, base_pa: np.ndarray, esc_pa: np.ndarray) -> np.ndarray:
         """The pressure each wheel is asked for before ABS (4,); a view."""
-        np.add(base_pa, esc_pa, out=self.request_pa)
-        np.maximum(self.request_pa, 0.0, out=self.request_pa)
-        np.minimum(self.request_pa, self._max_pressure, out=self.request_pa)
+        out = self._request_out
+        max_pressure = self._max_pressure
+        for i, (base, esc) in enumerate(zip(base_pa.tolist(), esc_pa.tolist())):
+            pressure = base + esc
+            out[i] = 0.0 if pressure <= 0.0 else max_pressure if pressure >= max_pressure else pressure
         return self.request_pa
 
     def settle(self, command_pa: np.ndarray, *, abs_command_pa: np.ndarray,
@@ -39,25 +45,31 @@ class Arbitration:
                degraded: np.ndarray,
                ebd_limiting: bool) -> np.ndarray:
         """Final setpoints (4,) from the ABS/split-mu command; records ``source``; a view."""
-        np.maximum(command_pa, 0.0, out=self.setpoint_pa)
-        np.minimum(self.setpoint_pa, self._max_pressure, out=self.setpoint_pa)
+        setpoint, source = self._setpoint_out, self._source_out
+        max_pressure = self._max_pressure
+        command = command_pa.tolist()
+        abs_command = abs_command_pa.tolist()
+        active = abs_active.tolist()
+        probe = probing.tolist()
+        esc = esc_pa.tolist()
         any_degraded = bool(degraded[0] or degraded[1] or degraded[2] or degraded[3])
         for i in range(4):
-            if probing[i]:
-                source = PROBE
-            elif command_pa[i] < abs_command_pa[i]:
-                source = SPLIT_MU
-            elif abs_active[i]:
-                source = ABS
-            elif esc_pa[i] != 0.0:
-                source = ESC
+            pressure = command[i]
+            setpoint[i] = 0.0 if pressure <= 0.0 else max_pressure if pressure >= max_pressure else pressure
+            if probe[i]:
+                source[i] = PROBE
+            elif pressure < abs_command[i]:
+                source[i] = SPLIT_MU
+            elif active[i]:
+                source[i] = ABS
+            elif esc[i] != 0.0:
+                source[i] = ESC
             elif any_degraded:
-                source = DEGRADED
+                source[i] = DEGRADED
             elif ebd_limiting and i >= 2:
-                source = EBD
+                source[i] = EBD
             else:
-                source = DRIVER
-            self.source[i] = source
+                source[i] = DRIVER
         return self.setpoint_pa
 
     def reset(self) -> None:

@@ -42,12 +42,18 @@ class BrakeDistribution:
         self.rear_ratio = np.zeros(1)
         self.expected_decel_mps2 = np.zeros(1)
         self.ebd_limiting = np.zeros(1, dtype=bool)
+        # per-sample writes as plain floats and bools
+        self._pressure_out = memoryview(self.pressure_pa)
+        self._ratio_out = memoryview(self.rear_ratio)
+        self._limiting_out = memoryview(self.ebd_limiting)
 
     def ideal_rear_ratio(self, decel_mps2: float) -> float:
         """Rear/front pressure ratio of the ideal distribution at deceleration ``decel_mps2``."""
         shift = self._transfer * decel_mps2
         front = self._front_load + shift
-        rear = max(self._rear_load - shift, 0.0)
+        rear = self._rear_load - shift
+        if 0.0 > rear:
+            rear = 0.0
         return (self._front_gain / self._rear_gain) * rear / front
 
     def ideal_decel(self, front_pressure_pa: float) -> float:
@@ -68,21 +74,23 @@ class BrakeDistribution:
         rear = p.rear_pressure_ratio * pedal_pa
         limiting = False
         if self.ebd and front > 0.0:
-            expected = min(self.ideal_decel(front), friction * self._gravity)
-            expected = max(expected, measured_decel_mps2)
+            expected = self.ideal_decel(front)
+            friction_decel = friction * self._gravity
+            if friction_decel < expected:
+                expected = friction_decel
+            if measured_decel_mps2 > expected:
+                expected = measured_decel_mps2
             self.expected_decel_mps2[0] = expected
             rear_limit = p.ebd_margin * self.ideal_rear_ratio(expected) * front
             if rear > rear_limit:
                 rear = rear_limit
                 limiting = True
-        self.ebd_limiting[0] = limiting
-        self.rear_ratio[0] = rear / front if front > 0.0 else 0.0
-        pressure = self.pressure_pa
-        pressure[0] = front
-        pressure[1] = front
-        pressure[2] = rear
-        pressure[3] = rear
-        return pressure
+        self._limiting_out[0] = limiting
+        self._ratio_out[0] = rear / front if front > 0.0 else 0.0
+        pressure = self._pressure_out
+        pressure[0] = pressure[1] = front
+        pressure[2] = pressure[3] = rear
+        return self.pressure_pa
 
     def reset(self) -> None:
         """Back to the state after construction."""

@@ -39,32 +39,51 @@ class DegradedMode:
         self.degraded = np.zeros(4, dtype=bool)
         self.asymmetric_moment = np.zeros(1)  # N m after the limit
         self.pressure_pa = np.zeros(4)
-        self._force = np.zeros(4)
+        self._force = np.zeros(4)  # N, each wheel's brake force
+        # per-sample access as plain floats
+        self._gain_list = self._gain.tolist()  # N m/Pa
+        self._arm_list = self._arm.tolist()  # m
+        self._side = CORNER_SIDE.tolist()
+        self._force_out = memoryview(self._force)
+        self._strong_arm = np.zeros(4)  # m, the lever of the stronger side's healthy wheels, else 0
+        self._strong_arm_out = memoryview(self._strong_arm)
 
     def update(self, base_pa: np.ndarray, *, fault: np.ndarray, measured_pa: np.ndarray,
                friction: np.ndarray, load_n: np.ndarray) -> np.ndarray:
         """Adjusted base pressures (4,) in Pa; a view. Without faults: ``base_pa`` unchanged.
         friction (4,) and load_n (4,) N: the estimates bounding each wheel's brake force."""
         out = self.pressure_pa
-        np.copyto(out, base_pa)
-        np.copyto(self.degraded, fault)
-        if not (fault[0] or fault[1] or fault[2] or fault[3]):
+        out[:] = base_pa
+        self.degraded[:] = fault
+        f0, f1, f2, f3 = fault.tolist()
+        if not (f0 or f1 or f2 or f3):
             self.asymmetric_moment[0] = 0.0
             return out
         p = self.params
-        force = self._force
+        force = self._force_out
+        gain, radius = self._gain_list, self._radius
+        faulted = (f0, f1, f2, f3)
+        base, measured = base_pa.tolist(), measured_pa.tolist()
+        grip = self._grip(friction, load_n)
         for i in range(4):
-            if fault[i]:
-                actual = min(max(float(measured_pa[i]), 0.0), float(base_pa[i]))
+            if faulted[i]:
+                actual = measured[i]
+                if 0.0 > actual:
+                    actual = 0.0
+                if base[i] < actual:
+                    actual = base[i]
                 partner = _PARTNER[i]
-                if not fault[partner]:
-                    missing = (float(base_pa[i]) - actual) * self._gain[i]  # N m of torque
-                    grip = float(friction[partner] * load_n[partner]) * self._radius  # N m
-                    room = max(grip - float(out[partner]) * self._gain[partner], 0.0)
-                    extra = min(p.redistribution_share * missing, room)
-                    out[partner] += extra / self._gain[partner]
-                force[i] = actual * self._gain[i] / self._radius
-        self.asymmetric_moment[0] = self._limit(out, fault=fault, friction=friction, load_n=load_n,
+                if not faulted[partner]:
+                    missing = (base[i] - actual) * gain[i]  # N m of torque
+                    room = grip[partner] * radius - float(out[partner]) * gain[partner]  # N m
+                    if 0.0 > room:
+                        room = 0.0
+                    extra = p.redistribution_share * missing
+                    if room < extra:
+                        extra = room
+                    out[partner] += extra / gain[partner]
+                force[i] = actual * gain[i] / radius
+        self.asymmetric_moment[0] = self._limit(out, faulted=faulted, grip=grip,
                                                 low=-p.max_asymmetric_yaw_moment,
                                                 high=p.max_asymmetric_yaw_moment)
         return out
@@ -74,37 +93,61 @@ class DegradedMode:
         """Scale down, in place, the stronger side's healthy commands (4,) Pa after ABS so the yaw
         moment of all brake forces stays within +-max_asymmetric_yaw_moment, widened by the ESC's
         demand ``esc_moment_nm`` (N m, + counter-clockwise) on its side. No-op without a fault."""
-        if not (fault[0] or fault[1] or fault[2] or fault[3]):
+        faulted = tuple(fault.tolist())
+        if not (faulted[0] or faulted[1] or faulted[2] or faulted[3]):
             return
-        force = self._force
+        force = self._force_out
+        gain, radius = self._gain_list, self._radius
+        grip = self._grip(friction, load_n)
+        measured = measured_pa.tolist()
         for i in range(4):
-            if fault[i]:  # what its measured pressure gives, at most its grip (a locked wheel slides)
-                force[i] = min(max(float(measured_pa[i]), 0.0) * self._gain[i] / self._radius,
-                               float(friction[i] * load_n[i]))
+            if faulted[i]:  # what its measured pressure gives, at most its grip (a locked wheel slides)
+                pressure = measured[i]
+                value = (0.0 if 0.0 > pressure else pressure) * gain[i] / radius
+                force[i] = grip[i] if grip[i] < value else value
         limit = self.params.max_asymmetric_yaw_moment
-        self.asymmetric_moment[0] = self._limit(command_pa, fault=fault, friction=friction, load_n=load_n,
-                                                low=-limit + min(esc_moment_nm, 0.0),
-                                                high=limit + max(esc_moment_nm, 0.0))
+        self.asymmetric_moment[0] = self._limit(
+            command_pa, faulted=faulted, grip=grip,
+            low=-limit + (0.0 if 0.0 < esc_moment_nm else esc_moment_nm),
+            high=limit + (0.0 if 0.0 > esc_moment_nm else esc_moment_nm))
 
-    def _limit(self, pressure_pa: np.ndarray, *, fault: np.ndarray, friction: np.ndarray,
-               load_n: np.ndarray, low: float, high: float) -> float:
+    @staticmethod
+    def _grip(friction: np.ndarray, load_n: np.ndarray) -> list[float]:
+        """mu_i F_z,i (4 floats, N): the largest brake force each wheel can transmit."""
+        return [mu * load for mu, load in zip(friction.tolist(), load_n.tolist())]
+
+    def _limit(self, pressure_pa: np.ndarray, *, faulted: tuple[bool, ...], grip: list[float],
+               low: float, high: float) -> float:
         """Scale the stronger side's healthy pressures (in place) until the yaw moment lies in
-        [low, high] N m; faulted corners' forces are already in ``self._force``. Returns the moment."""
-        force = self._force
+        [low, high] N m; faulted corners' forces are already in ``self._force``. Returns the moment.
+
+        The moments are ``np.dot`` products (fused multiply-adds in corner order); the stronger
+        side's is the dot product with a lever vector zeroed outside that side's healthy wheels,
+        which gives the same sum as the dot product over those wheels alone."""
+        force = self._force_out
+        gain, radius = self._gain_list, self._radius
+        pressure = pressure_pa.tolist()
         for i in range(4):
-            if not fault[i]:  # what the wheel can give: its pressure, at most its grip
-                force[i] = min(float(pressure_pa[i]) * self._gain[i] / self._radius,
-                               float(friction[i] * load_n[i]))
-        moment = float(np.dot(self._arm, force))
+            if not faulted[i]:  # what the wheel can give: its pressure, at most its grip
+                value = pressure[i] * gain[i] / radius
+                force[i] = grip[i] if grip[i] < value else value
+        moment = float(np.dot(self._arm, self._force))
         if low <= moment <= high:
             return moment
         side, excess = (1.0, moment - high) if moment > high else (-1.0, low - moment)
-        healthy = (CORNER_SIDE == side) & ~fault
-        strong = float(np.dot(self._arm[healthy], force[healthy])) * side
-        scale = max(0.0, 1.0 - excess / strong) if strong > 0.0 else 1.0
-        pressure_pa[healthy] *= scale
-        force[healthy] *= scale
-        return float(np.dot(self._arm, force))
+        healthy = [i for i in range(4) if self._side[i] == side and not faulted[i]]
+        strong_arm = self._strong_arm_out
+        for i in range(4):
+            strong_arm[i] = self._arm_list[i] if i in healthy else 0.0
+        strong = float(np.dot(self._strong_arm, self._force)) * side
+        scale = 1.0
+        if strong > 0.0:
+            remaining = 1.0 - excess / strong
+            scale = remaining if remaining > 0.0 else 0.0
+        for i in healthy:
+            pressure_pa[i] *= scale
+            force[i] *= scale
+        return float(np.dot(self._arm, self._force))
 
     def reset(self) -> None:
         """Back to the state after construction."""

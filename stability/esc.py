@@ -39,11 +39,15 @@ class YawControl:
                  gravity: float, max_pressure: float) -> None:
         self.params = params
         self._lag_blend = dt / (params.reference_lag_time + dt)
-        self._vehicle = vehicle
         self._gravity = gravity
         self._max_pressure = max_pressure
-        self._gain = np.asarray(vehicle.brake_torque_per_pa, dtype=float)
-        self._half_track = vehicle.half_track
+        # vehicle facts as plain floats for the per-sample arithmetic
+        self._steering_ratio = vehicle.steering_ratio
+        self._wheelbase = vehicle.wheelbase
+        self._understeer_gradient = vehicle.understeer_gradient
+        self._yaw_inertia = vehicle.yaw_inertia
+        self._gain_list = [float(g) for g in vehicle.brake_torque_per_pa]  # N m/Pa
+        self._half_track_list = vehicle.half_track.tolist()  # m
         self._radius = vehicle.rolling_radius
         self.yaw_rate_reference = np.zeros(1)
         self.yaw_rate_error = np.zeros(1)
@@ -51,72 +55,94 @@ class YawControl:
         self.active = np.zeros(1, dtype=bool)
         self.oversteer = np.zeros(1, dtype=bool)
         self.pressure_pa = np.zeros(4)
+        self._reference_out = memoryview(self.yaw_rate_reference)
+        self._active_out = memoryview(self.active)
+        self._oversteer_out = memoryview(self.oversteer)
+        self._pressure_out = memoryview(self.pressure_pa)
 
     def steady_reference(self, speed_mps: float, steer_wheel_angle_rad: float,
                          friction: float) -> float:
         """Steady-state yaw rate in rad/s (single-track model, bounded by the friction)."""
-        v = self._vehicle
-        delta = steer_wheel_angle_rad / v.steering_ratio
-        linear = speed_mps * delta / (v.wheelbase + v.understeer_gradient * speed_mps * speed_mps)
+        delta = steer_wheel_angle_rad / self._steering_ratio
+        linear = speed_mps * delta / (self._wheelbase + self._understeer_gradient * speed_mps * speed_mps)
+        min_speed = self.params.min_speed
         bound = (self.params.friction_bound_factor * friction * self._gravity
-                 / max(speed_mps, self.params.min_speed))
-        return min(max(linear, -bound), bound)
+                 / (min_speed if min_speed > speed_mps else speed_mps))
+        if -bound > linear:
+            linear = -bound
+        return bound if bound < linear else linear
 
     def update_reference(self, speed_mps: float, steer_wheel_angle_rad: float,
                          friction: float) -> float:
         """Advance the lagged yaw-rate reference one sample; returns it in rad/s."""
         steady = self.steady_reference(speed_mps, steer_wheel_angle_rad, friction)
-        r_ref = float(self.yaw_rate_reference[0])
+        reference = self._reference_out
+        r_ref = reference[0]
         r_ref += (steady - r_ref) * self._lag_blend
-        self.yaw_rate_reference[0] = r_ref
+        reference[0] = r_ref
         return r_ref
 
     def update(self, *, speed_mps: float, yaw_rate_rad_s: float, steer_wheel_angle_rad: float,
                sideslip_rad: float, friction: float, wheel_friction: np.ndarray,
                load_n: np.ndarray, fault: np.ndarray) -> np.ndarray:
-        """ESC pressure (4,) in Pa to add to the base brake; a view."""
+        """ESC pressure (4,) in Pa to add to the base brake; a view. Plain floats (a handful of
+        values, where numpy calls would cost more than the arithmetic)."""
         p = self.params
-        out = self.pressure_pa
-        out[:] = 0.0
+        out = self._pressure_out
+        out[0] = out[1] = out[2] = out[3] = 0.0
         r_ref = self.update_reference(speed_mps, steer_wheel_angle_rad, friction)
         error = r_ref - yaw_rate_rad_s
         self.yaw_rate_error[0] = error
-        excess = sideslip_rad - min(max(sideslip_rad, -p.sideslip_limit), p.sideslip_limit)
+        limit = p.sideslip_limit
+        bounded = -limit if -limit > sideslip_rad else sideslip_rad
+        if limit < bounded:
+            bounded = limit
+        excess = sideslip_rad - bounded
         deadband = p.deadband + p.deadband_fraction * abs(r_ref)
         if speed_mps < p.min_speed:
             active = False
-        elif self.active[0]:
+        elif self._active_out[0]:
             active = abs(error) > p.exit_fraction * deadband or excess != 0.0
         else:
             active = abs(error) > deadband or excess != 0.0
-        self.active[0] = active
+        self._active_out[0] = active
         if not active:
             self.yaw_moment_demand[0] = 0.0
-            self.oversteer[0] = False
-            return out
-        inertia = self._vehicle.yaw_inertia
-        moment = inertia * (p.yaw_rate_gain * error + p.sideslip_gain * excess)
-        moment = min(max(moment, -p.max_yaw_moment), p.max_yaw_moment)
+            self._oversteer_out[0] = False
+            return self.pressure_pa
+        moment = self._yaw_inertia * (p.yaw_rate_gain * error + p.sideslip_gain * excess)
+        max_moment = p.max_yaw_moment
+        if -max_moment > moment:
+            moment = -max_moment
+        if max_moment < moment:
+            moment = max_moment
         self.yaw_moment_demand[0] = moment
         oversteer = error * yaw_rate_rad_s < 0.0 or excess * moment > 0.0
-        self.oversteer[0] = oversteer
+        self._oversteer_out[0] = oversteer
         left = moment > 0.0
         front, rear = (FL, RL) if left else (FR, RR)
+        faulted = fault.tolist()
+        half_track, gain, radius = self._half_track_list, self._gain_list, self._radius
         needed = abs(moment)  # N m of yaw moment still to allocate
-        if not oversteer and not fault[rear]:
-            grip = float(wheel_friction[rear] * load_n[rear])  # N
-            force = min(needed / self._half_track[rear], grip)
-            out[rear] = force * self._radius / self._gain[rear]
-            needed -= force * self._half_track[rear]
-        corner = front if not fault[front] else rear
-        if needed > 0.0 and not fault[corner]:
-            out[corner] += needed / self._half_track[corner] * self._radius / self._gain[corner]
+        if not oversteer and not faulted[rear]:
+            grip = wheel_friction.tolist()[rear] * load_n.tolist()[rear]  # N
+            force = needed / half_track[rear]
+            if grip < force:
+                force = grip
+            out[rear] = force * radius / gain[rear]
+            needed -= force * half_track[rear]
+        corner = front if not faulted[front] else rear
+        if needed > 0.0 and not faulted[corner]:
+            out[corner] += needed / half_track[corner] * radius / gain[corner]
         other = FR if left else FL
-        if p.release_share > 0.0 and not fault[other]:
-            force = abs(moment) / self._half_track[other]
-            out[other] = -p.release_share * force * self._radius / self._gain[other]
-        np.minimum(out, self._max_pressure, out=out)
-        return out
+        if p.release_share > 0.0 and not faulted[other]:
+            force = abs(moment) / half_track[other]
+            out[other] = -p.release_share * force * radius / gain[other]
+        max_pressure = self._max_pressure
+        for i in range(4):
+            if out[i] >= max_pressure:
+                out[i] = max_pressure
+        return self.pressure_pa
 
     def reset(self) -> None:
         """Back to the state after construction."""

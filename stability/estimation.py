@@ -43,53 +43,74 @@ class SpeedEstimator:
         self.wheel_speed_mps = np.zeros(4)  # yaw-corrected to the CG's longitudinal speed
         self.slip = np.zeros(4)
         self.wheel_accel_mps2 = np.zeros(4)
-        self._rolling = [0.0] * 4  # omega R of the previous sample, m/s
+        # per-sample reads and writes of the arrays above go through memoryviews (plain floats)
+        self._reference_out = memoryview(self.reference_speed)
+        self._speed_out = memoryview(self.wheel_speed_mps)
+        self._slip_out = memoryview(self.slip)
+        self._accel_out = memoryview(self.wheel_accel_mps2)
+        self._rolling = (0.0,) * 4  # omega R of the previous sample, m/s
         self._started = False
 
     def update(self, meas: Measurements, *, load_n: np.ndarray, braking: bool,
                oracle: bool) -> float:
         """Advance one ECU sample (``load_n`` (4,) N: estimated wheel loads); returns the
-        reference speed in m/s. Plain floats over the four wheels (cheaper than numpy here)."""
+        reference speed in m/s. Plain floats, unrolled over the four wheels (cheaper than numpy
+        here), min/max written as comparisons (the same results without a call)."""
         p = self.params
-        omega = meas.wheel_speed_rad_s.tolist()
-        load = load_n.tolist()
+        dt = self._dt
+        radius, per_load, mean_load = self._radius_static, self._radius_per_load, self._mean_static_load
+        w0, w1, w2, w3 = meas.wheel_speed_rad_s.tolist()
+        f0, f1, f2, f3 = load_n.tolist()
         yaw_rate = meas.yaw_rate_rad_s
-        previous_rolling = self._rolling
-        accel = self.wheel_accel_mps2.tolist()
-        rolling = [0.0] * 4
-        speed = [0.0] * 4
-        for i in range(4):
-            radius = self._radius_static + self._radius_per_load * (self._mean_static_load - load[i])
-            rolling[i] = omega[i] * radius  # omega R, m/s
-            if self._started:  # wheel acceleration: filtered difference of omega R
-                rate = (rolling[i] - previous_rolling[i]) / self._dt
-                accel[i] += (rate - accel[i]) * self._accel_blend
-            speed[i] = rolling[i] + self._yaw_offset[i] * yaw_rate
+        # omega R with the load-corrected rolling radius, m/s
+        rolling = (w0 * (radius + per_load * (mean_load - f0)), w1 * (radius + per_load * (mean_load - f1)),
+                   w2 * (radius + per_load * (mean_load - f2)), w3 * (radius + per_load * (mean_load - f3)))
+        r0, r1, r2, r3 = rolling
+        if self._started:  # wheel acceleration: filtered difference of omega R
+            blend = self._accel_blend
+            q0, q1, q2, q3 = self._rolling
+            a = self._accel_out
+            a0, a1, a2, a3 = a
+            a[0] = a0 + ((r0 - q0) / dt - a0) * blend
+            a[1] = a1 + ((r1 - q1) / dt - a1) * blend
+            a[2] = a2 + ((r2 - q2) / dt - a2) * blend
+            a[3] = a3 + ((r3 - q3) / dt - a3) * blend
+        o0, o1, o2, o3 = self._yaw_offset
+        s0, s1, s2, s3 = r0 + o0 * yaw_rate, r1 + o1 * yaw_rate, r2 + o2 * yaw_rate, r3 + o3 * yaw_rate
         if oracle:
             reference = meas.true_speed_long_mps
         else:
-            rear = max(speed[2], speed[3])
-            candidate = max(speed[0], speed[1], rear) if braking else rear
+            candidate = s3 if s3 > s2 else s2  # the faster rear wheel
+            if braking:  # the fastest wheel
+                front = s1 if s1 > s0 else s0
+                candidate = candidate if candidate > front else front
             if self._started:
-                previous = float(self.reference_speed[0])
-                low = previous + (min(meas.accel_long_mps2, 0.0) - p.speed_fall_margin) * self._dt
-                high = previous + (meas.accel_long_mps2 + p.speed_rise_margin) * self._dt
-                candidate = min(max(candidate, low), high)
-            reference = max(candidate, 0.0)
+                previous = self._reference_out[0]
+                accel = meas.accel_long_mps2
+                low = previous + ((0.0 if 0.0 < accel else accel) - p.speed_fall_margin) * dt
+                high = previous + (accel + p.speed_rise_margin) * dt
+                if low > candidate:
+                    candidate = low
+                if high < candidate:
+                    candidate = high
+            reference = 0.0 if 0.0 > candidate else candidate
         self._started = True
         self._rolling = rolling
-        self.reference_speed[0] = reference
-        self.wheel_accel_mps2[:] = accel
-        self.wheel_speed_mps[:] = speed
-        scale = 1.0 / max(reference, p.low_speed)
-        self.slip[:] = [(v - reference) * scale for v in speed]
+        self._reference_out[0] = reference
+        v = self._speed_out
+        v[0], v[1], v[2], v[3] = s0, s1, s2, s3
+        low_speed = p.low_speed
+        scale = 1.0 / (low_speed if low_speed > reference else reference)
+        slip = self._slip_out
+        slip[0], slip[1], slip[2], slip[3] = ((s0 - reference) * scale, (s1 - reference) * scale,
+                                              (s2 - reference) * scale, (s3 - reference) * scale)
         return reference
 
     def reset(self) -> None:
         """Back to the state after construction."""
         for array in (self.reference_speed, self.wheel_speed_mps, self.slip, self.wheel_accel_mps2):
             array[:] = 0.0
-        self._rolling = [0.0] * 4
+        self._rolling = (0.0,) * 4
         self._started = False
 
 
@@ -111,11 +132,14 @@ class WheelLoadEstimator:
                                 (np.where(CORNER_FRONT, -1.0, 1.0) * mh / (2.0 * vehicle.wheelbase)).tolist(),
                                 (-CORNER_SIDE * axle_share * mh / track).tolist()))  # N, kg m
         self.load_n = load.copy()
+        self._load_out = memoryview(self.load_n)
 
     def update(self, accel_long_mps2: float, accel_lat_mps2: float) -> np.ndarray:
         """Loads (4,) in N, each >= 0; returns a view."""
-        self.load_n[:] = [max(static + along * accel_long_mps2 + alat * accel_lat_mps2, 0.0)
-                          for static, along, alat in self._terms]
+        out = self._load_out
+        for i, (static, along, alat) in enumerate(self._terms):
+            load = static + along * accel_long_mps2 + alat * accel_lat_mps2
+            out[i] = 0.0 if 0.0 > load else load
         return self.load_n
 
     def reset(self) -> None:
@@ -138,6 +162,8 @@ class FrictionEstimator:
         self.used = np.zeros(4)  # filtered utilisation of each wheel
         self.friction = np.full(4, params.friction_nominal)
         self.vehicle_friction = np.full(1, params.friction_nominal)
+        self._used_out = memoryview(self.used)  # per-sample access as plain floats
+        self._friction_out = memoryview(self.friction)
 
     def update(self, meas: Measurements, *, wheel_accel_mps2: np.ndarray, load_n: np.ndarray,
                at_limit: np.ndarray, oracle: bool) -> np.ndarray:
@@ -154,25 +180,38 @@ class FrictionEstimator:
         pressure = meas.pressure_pa.tolist()
         load = load_n.tolist()
         limit = at_limit.tolist()
-        used = self.used.tolist()
-        friction = self.friction.tolist()
-        gain = self._gain_list
-        for i in range(4):
+        used = self._used_out
+        friction = self._friction_out
+        inertia_over_radius, radius = self._inertia_over_radius, self._radius
+        friction_max, friction_min, nominal = p.friction_max, p.friction_min, p.friction_nominal
+        blend, recover = self._filter, self._recover
+        total = 0.0
+        for i, gain in enumerate(self._gain_list):
             # used friction: (T_b + J omega_dot) / (R F_z), omega_dot = wheel_accel / R; a lifted
-            # wheel (no load) uses none
-            torque = gain[i] * pressure[i] + self._inertia_over_radius * accel[i]
-            raw = torque / (self._radius * load[i]) if load[i] > 0.0 else 0.0
-            raw = min(max(raw, 0.0), p.friction_max)
-            used[i] += (raw - used[i]) * self._filter
+            # wheel (no load) uses none; clipped to [0, friction_max]
+            torque = gain * pressure[i] + inertia_over_radius * accel[i]
+            raw = torque / (radius * load[i]) if load[i] > 0.0 else 0.0
+            if 0.0 > raw:
+                raw = 0.0
+            if friction_max < raw:
+                raw = friction_max
+            u = used[i]
+            u += (raw - u) * blend
+            used[i] = u
             if limit[i]:  # at the limit: follow the utilisation
-                mu = used[i]
+                mu = u
             else:  # otherwise relax to nominal, bounded below by the utilisation
-                mu = max(friction[i] + (p.friction_nominal - friction[i]) * self._recover, used[i])
-            friction[i] = max(mu, p.friction_min)
-        self.used[:] = used
-        self.friction[:] = friction
+                mu = friction[i]
+                mu += (nominal - mu) * recover
+                if u > mu:
+                    mu = u
+            if friction_min > mu:
+                mu = friction_min
+            friction[i] = mu
+            total += mu
         overall = math.hypot(meas.accel_long_mps2, meas.accel_lat_mps2) / self._gravity
-        self.vehicle_friction[0] = max(0.25 * sum(friction), overall)
+        mean = 0.25 * total
+        self.vehicle_friction[0] = overall if overall > mean else mean
         return self.friction
 
     def reset(self) -> None:

@@ -19,16 +19,18 @@ class PeakSlipTable:
         if any(b <= a for a, b in zip(friction_points, friction_points[1:])):
             raise ValueError(f"peak-slip table: friction points {tuple(friction_points)!r} must "
                              "increase")
-        self._points = tuple(zip((float(f) for f in friction_points),
-                                 (float(s) for s in slip_points)))
+        points = [(float(f), float(s)) for f, s in zip(friction_points, slip_points)]
+        self._first = points[0]
+        # each segment: (upper friction, lower friction, lower slip, slip rise, friction width)
+        self._segments = tuple((high[0], low[0], low[1], high[1] - low[1], high[0] - low[0])
+                               for low, high in zip(points, points[1:]))
+        self._last_slip = points[-1][1]
 
     def __call__(self, friction: float) -> float:
-        points = self._points
-        mu_low, slip_low = points[0]
+        mu_low, slip_low = self._first
         if friction <= mu_low:
             return slip_low
-        for mu_high, slip_high in points[1:]:
+        for mu_high, mu_low, slip_low, rise, width in self._segments:
             if friction <= mu_high:
-                return slip_low + (slip_high - slip_low) * (friction - mu_low) / (mu_high - mu_low)
-            mu_low, slip_low = mu_high, slip_high
-        return slip_low
+                return slip_low + rise * (friction - mu_low) / width
+        return self._last_slip

@@ -28,6 +28,7 @@ class SpeedProbe:
         self._min_speed = min_speed
         self._threshold = braking_threshold
         self.probing = np.zeros(4, dtype=bool)
+        self._probing_out = memoryview(self.probing)  # per-sample access as plain bools
         self._held_pa = 0.0
         self._clock = 0.0  # s since the probe cycle began
 
@@ -36,32 +37,33 @@ class SpeedProbe:
         """The wheel probed this sample (4,) bool, from the ABS state, the last commands, the
         corners' fault flags and ESC's last pressure (4,)."""
         p = self.params
-        probing = self.probing
-        was_probing = bool(probing[RL] or probing[RR])
+        probing = self._probing_out
+        was_probing = probing[RL] or probing[RR]
         probing[RL] = probing[RR] = False
-        in_abs = abs_active[0] or abs_active[1] or abs_active[2] or abs_active[3]
-        faulted = fault[0] or fault[1] or fault[2] or fault[3]
-        if not in_abs or speed_mps < self._min_speed or faulted:
+        a0, a1, a2, a3 = abs_active.tolist()
+        f0, f1, f2, f3 = fault.tolist()
+        if not (a0 or a1 or a2 or a3) or speed_mps < self._min_speed or f0 or f1 or f2 or f3:
             self._clock = 0.0
-            return probing
+            return self.probing
         cycle, phase = divmod(self._clock, p.period)
         self._clock += self._dt
         if phase >= p.duration:
-            return probing
+            return self.probing
         corner = RL + int(cycle) % 2
         if command_pa[corner] < self._threshold or esc_pa[corner] > 0.0:
             corner = RL + RR - corner
             if command_pa[corner] < self._threshold or esc_pa[corner] > 0.0:
-                return probing
+                return self.probing
         if not was_probing:
             self._held_pa = p.pressure_fraction * float(command_pa[corner])
         probing[corner] = True
-        return probing
+        return self.probing
 
     def apply(self, command_pa: np.ndarray) -> np.ndarray:
         """Hold the probed wheel's command (in place); returns ``command_pa``."""
+        probing = self._probing_out
         for corner in (RL, RR):
-            if self.probing[corner]:
+            if probing[corner]:
                 command_pa[corner] = min(float(command_pa[corner]), self._held_pa)
         return command_pa
 

@@ -33,39 +33,56 @@ class SplitMuHandling:
         self.allowed_difference_pa = np.zeros(1)  # meaningful while gma_active
         self.gma_limiting = np.zeros(2, dtype=bool)  # FL, FR held by the yaw-moment delay
         self.select_low = np.zeros(1, dtype=bool)
+        # per-sample access as plain floats and bools
+        self._gma_active_out = memoryview(self.gma_active)
+        self._allowed_out = memoryview(self.allowed_difference_pa)
+        self._gma_limiting_out = memoryview(self.gma_limiting)
+        self._select_low_out = memoryview(self.select_low)
 
     def update(self, command_pa: np.ndarray, *, request_pa: np.ndarray, active: np.ndarray,
                esc_pa: np.ndarray) -> np.ndarray:
         """Limit ``command_pa`` (4,) in place given the requests (4,), the ABS ``active`` (4,)
         flags and ESC's pressure (4,); returns it."""
+        gma_active, allowed_difference = self._gma_active_out, self._allowed_out
+        gma_limiting = self._gma_limiting_out
+        a0, a1, a2, a3 = active.tolist()
+        if not (a0 or a1 or a2 or a3):  # no wheel in ABS: neither GMA nor select-low
+            gma_active[0] = False
+            allowed_difference[0] = 0.0
+            gma_limiting[0] = gma_limiting[1] = False
+            self._select_low_out[0] = False
+            return command_pa
         p = self.params
         threshold = self._threshold
-        front_braked = request_pa[0] >= threshold and request_pa[1] >= threshold
-        rear_braked = (request_pa[2] >= threshold and request_pa[3] >= threshold
-                       and esc_pa[2] <= 0.0 and esc_pa[3] <= 0.0)
-        if front_braked and (active[0] or active[1]):
-            if self.gma_active[0]:
-                self.allowed_difference_pa[0] += p.gma_rate * self._dt
+        r0, r1, r2, r3 = request_pa.tolist()
+        e0, e1, e2, e3 = esc_pa.tolist()
+        front_braked = r0 >= threshold and r1 >= threshold
+        rear_braked = r2 >= threshold and r3 >= threshold and e2 <= 0.0 and e3 <= 0.0
+        if front_braked and (a0 or a1):
+            if gma_active[0]:
+                allowed_difference[0] += p.gma_rate * self._dt
             else:
-                self.gma_active[0] = True
-                self.allowed_difference_pa[0] = p.gma_initial_difference
-            allowed = float(self.allowed_difference_pa[0])
-            left, right = float(command_pa[0]), float(command_pa[1])
-            left_cap = right + allowed + max(float(esc_pa[0]), 0.0)
-            right_cap = left + allowed + max(float(esc_pa[1]), 0.0)
-            self.gma_limiting[0] = left > left_cap
-            self.gma_limiting[1] = right > right_cap
-            if self.gma_limiting[0]:
+                gma_active[0] = True
+                allowed_difference[0] = p.gma_initial_difference
+            allowed = allowed_difference[0]
+            left, right = command_pa.tolist()[:2]
+            left_cap = right + allowed + (0.0 if 0.0 > e0 else e0)
+            right_cap = left + allowed + (0.0 if 0.0 > e1 else e1)
+            gma_limiting[0] = left > left_cap
+            gma_limiting[1] = right > right_cap
+            if left > left_cap:
                 command_pa[0] = left_cap
-            if self.gma_limiting[1]:
+            if right > right_cap:
                 command_pa[1] = right_cap
         else:
-            self.gma_active[0] = False
-            self.allowed_difference_pa[0] = 0.0
-            self.gma_limiting[:] = False
-        self.select_low[0] = bool(p.rear_select_low and rear_braked and (active[2] or active[3]))
-        if self.select_low[0]:
-            low = min(float(command_pa[2]), float(command_pa[3]))
+            gma_active[0] = False
+            allowed_difference[0] = 0.0
+            gma_limiting[0] = gma_limiting[1] = False
+        select_low = bool(p.rear_select_low and rear_braked and (a2 or a3))
+        self._select_low_out[0] = select_low
+        if select_low:
+            rear_left, rear_right = command_pa.tolist()[2:]
+            low = rear_right if rear_right < rear_left else rear_left
             command_pa[2] = low
             command_pa[3] = low
         return command_pa

@@ -59,10 +59,20 @@ class Supervisor:
         self._no_esc = np.zeros(4)
         self._command = np.zeros(4)
         self._at_limit = np.zeros(4, dtype=bool)  # wheels held at their friction limit
+        self._at_limit_out = memoryview(self._at_limit)
         self._limited = np.zeros(4, dtype=bool)  # command lowered after ABS (GMA, select-low)
         self._abs_active = {"rule": self.rule_abs.active, "slip": self.slip_abs.active,
                             "off": np.zeros(4, dtype=bool)}[params.abs]
         self._braking = False
+        # names and scalars read at every sample, bound once
+        self._oracle = params.oracle
+        self._threshold = threshold
+        self._abs_mode = params.abs
+        self._esc_on = params.esc == "on"
+        self._limited_out = memoryview(self._limited)
+        self._vehicle_friction = memoryview(self.friction.vehicle_friction)
+        self._esc_moment = memoryview(self.yaw_control.yaw_moment_demand)
+        self._ebd_limiting = memoryview(self.distribution.ebd_limiting)
         self._signals: dict[str, np.ndarray] = {
             "setpoint_pa": self.arbitration.setpoint_pa,
             "request_pa": self.arbitration.request_pa,
@@ -102,78 +112,90 @@ class Supervisor:
 
     def step(self, measurements: Measurements, demand: DriverDemand) -> np.ndarray:
         """Pressure setpoints (4,) in Pa, FL FR RL RR; returns a view (copy it to keep it)."""
-        params = self.params
         meas = measurements
-        oracle = params.oracle
-        pedal = max(demand.brake_pressure_pa, 0.0)
-        braking = self._braking or pedal >= params.distribution.braking_threshold
-        load = self.loads.update(meas.accel_long_mps2, meas.accel_lat_mps2)
+        oracle = self._oracle
+        threshold = self._threshold
+        abs_mode = self._abs_mode
+        pedal = demand.brake_pressure_pa
+        if 0.0 > pedal:
+            pedal = 0.0
+        braking = self._braking or pedal >= threshold
+        accel_long = meas.accel_long_mps2
+        fault, measured_pa = meas.actuator_fault, meas.pressure_pa
+        load = self.loads.update(accel_long, meas.accel_lat_mps2)
         speed = self.speed.update(meas, load_n=load, braking=braking, oracle=oracle)
-        if params.abs != "off":
+        esc_pa = self.yaw_control.pressure_pa
+        if abs_mode != "off":
             self.speed_probe.schedule(abs_active=self._abs_active,
                                       command_pa=self.arbitration.setpoint_pa, speed_mps=speed,
-                                      fault=meas.actuator_fault, esc_pa=self.yaw_control.pressure_pa)
+                                      fault=fault, esc_pa=esc_pa)
         probing = self.speed_probe.probing
         self._mark_at_limit(probing)
         friction = self.friction.update(meas, wheel_accel_mps2=self.speed.wheel_accel_mps2,
                                         load_n=load, at_limit=self._at_limit, oracle=oracle)
-        vehicle_friction = float(self.friction.vehicle_friction[0])
+        vehicle_friction = self._vehicle_friction[0]
         beta = self.sideslip.update(meas, speed_mps=speed, oracle=oracle)
-        base = self.distribution.update(pedal, measured_decel_mps2=max(-meas.accel_long_mps2, 0.0),
+        decel = -accel_long
+        base = self.distribution.update(pedal, measured_decel_mps2=0.0 if 0.0 > decel else decel,
                                         friction=vehicle_friction)
-        base = self.degraded.update(base, fault=meas.actuator_fault, measured_pa=meas.pressure_pa,
-                                    friction=friction, load_n=load)
-        if params.esc == "on":
+        base = self.degraded.update(base, fault=fault, measured_pa=measured_pa, friction=friction,
+                                    load_n=load)
+        if self._esc_on:
             esc = self.yaw_control.update(
                 speed_mps=speed, yaw_rate_rad_s=meas.yaw_rate_rad_s,
                 steer_wheel_angle_rad=meas.steer_wheel_angle_rad, sideslip_rad=beta,
-                friction=vehicle_friction, wheel_friction=friction, load_n=load,
-                fault=meas.actuator_fault)
+                friction=vehicle_friction, wheel_friction=friction, load_n=load, fault=fault)
         else:
             self.yaw_control.update_reference(speed, meas.steer_wheel_angle_rad, vehicle_friction)
             esc = self._no_esc
         request = self.arbitration.request(base, esc)
-        if params.abs == "rule":
-            abs_command = self.rule_abs.update(
-                request, measured_pa=meas.pressure_pa, slip=self.speed.slip,
-                wheel_accel_mps2=self.speed.wheel_accel_mps2, friction=friction, speed_mps=speed)
-        elif params.abs == "slip":
+        if abs_mode == "slip":
             abs_command = self.slip_abs.update(
-                request, measured_pa=meas.pressure_pa, slip=self.speed.slip, friction=friction,
+                request, measured_pa=measured_pa, slip=self.speed.slip, friction=friction,
                 load_n=load, speed_mps=speed, hold=probing, limited=self._limited,
-                wheel_accel_mps2=self.speed.wheel_accel_mps2, accel_mps2=meas.accel_long_mps2)
+                wheel_accel_mps2=self.speed.wheel_accel_mps2, accel_mps2=accel_long)
+        elif abs_mode == "rule":
+            abs_command = self.rule_abs.update(
+                request, measured_pa=measured_pa, slip=self.speed.slip,
+                wheel_accel_mps2=self.speed.wheel_accel_mps2, friction=friction, speed_mps=speed)
         else:
             abs_command = request
         command = self._command
-        np.copyto(command, abs_command)
-        if params.abs != "off":
+        command[:] = abs_command
+        if abs_mode != "off":
             self.split_mu.update(command, request_pa=request, active=self._abs_active, esc_pa=esc)
-            self.degraded.limit_command(command, fault=meas.actuator_fault, measured_pa=meas.pressure_pa,
+            self.degraded.limit_command(command, fault=fault, measured_pa=measured_pa,
                                         friction=friction, load_n=load,
-                                        esc_moment_nm=float(self.yaw_control.yaw_moment_demand[0]))
-            np.less(command, abs_command, out=self._limited)
+                                        esc_moment_nm=self._esc_moment[0])
+            limited = self._limited_out
+            for i, (final, limit) in enumerate(zip(command.tolist(), abs_command.tolist())):
+                limited[i] = final < limit
             self.speed_probe.apply(command)
         setpoint = self.arbitration.settle(
             command, abs_command_pa=abs_command, abs_active=self._abs_active, probing=probing,
-            esc_pa=esc, degraded=self.degraded.degraded,
-            ebd_limiting=bool(self.distribution.ebd_limiting[0]))
-        threshold = params.distribution.braking_threshold
-        self._braking = bool(setpoint[0] >= threshold or setpoint[1] >= threshold
-                             or setpoint[2] >= threshold or setpoint[3] >= threshold)
+            esc_pa=esc, degraded=self.degraded.degraded, ebd_limiting=self._ebd_limiting[0])
+        s0, s1, s2, s3 = setpoint.tolist()
+        self._braking = s0 >= threshold or s1 >= threshold or s2 >= threshold or s3 >= threshold
         return setpoint
 
     def _mark_at_limit(self, probing: np.ndarray) -> None:
         """Wheels whose used friction is their road friction: in ABS, not on a probe, and
         slipping beyond ``limit_slip_fraction`` of the ABS target or slip threshold (last
         sample's)."""
+        out = self._at_limit_out
+        active = self._abs_active.tolist()
+        if not (active[0] or active[1] or active[2] or active[3]):
+            out[0] = out[1] = out[2] = out[3] = False
+            return
         fraction = self.params.estimation.limit_slip_fraction
-        if self.params.abs == "slip":
-            limit = (fraction * s for s in self.slip_abs.target_slip.tolist())
-        else:
-            limit = (-fraction * s for s in self.rule_abs.slip_threshold.tolist())
-        self._at_limit[:] = [s <= lim and active and not probe for s, lim, active, probe in
-                             zip(self.speed.slip.tolist(), limit, self._abs_active.tolist(),
-                                 probing.tolist())]
+        if self._abs_mode == "slip":
+            targets = self.slip_abs.target_slip.tolist()
+        else:  # the slip threshold, negated: slip is negative under braking
+            fraction = -fraction
+            targets = self.rule_abs.slip_threshold.tolist()
+        probe = probing.tolist()
+        for i, slip in enumerate(self.speed.slip.tolist()):
+            out[i] = slip <= fraction * targets[i] and active[i] and not probe[i]
 
     def signals(self) -> dict[str, np.ndarray]:
         """Internal state for logging: name -> array (the same arrays on every call)."""

@@ -110,52 +110,84 @@ class _NoiseStream:
         self._next = len(self._block)
         self._values = []
 
-    def take(self) -> float:
-        if self._next >= len(self._block):
-            self._rng.standard_normal(out=self._block)
-            self._values = self._block.tolist()
-            self._next = 0
-        value = self._values[self._next]
-        self._next += 1
-        return value
+    def take(self, count: int) -> list[float]:
+        """The next ``count`` numbers of the sequence."""
+        start = self._next
+        stop = start + count
+        if stop <= len(self._values):
+            self._next = stop
+            return self._values[start:stop]
+        taken = self._values[start:]
+        self._rng.standard_normal(out=self._block)
+        self._values = self._block.tolist()
+        self._next = 0
+        return taken + self.take(count - len(taken))
+
+
+class _Clock:
+    """The sample instants of one sample period; channels with the same period share one."""
+
+    def __init__(self, period_s: float) -> None:
+        self.period_s = period_s
+        self.next_time_s = 0.0
+        self.now = False  # a sample is due at the time of the last tick
+        # due at t >= next - tolerance: times are sums of the physics step
+        self._tolerance = 1e-6 * period_s
+
+    def tick(self, time_s: float) -> None:
+        """Set :attr:`now` for ``time_s`` (called once per sensor sample)."""
+        if time_s + self._tolerance < self.next_time_s:
+            self.now = False
+            return
+        self.next_time_s += self.period_s
+        if self.next_time_s + self._tolerance <= time_s:  # first sample, or a late call
+            self.next_time_s = time_s + self.period_s
+        self.now = True
+
+    def reset(self) -> None:
+        """Back to the state after construction."""
+        self.next_time_s = 0.0
+        self.now = False
 
 
 class _Channel:
     """Sample-and-hold state of one channel of ``size`` values (plain floats: a handful of
-    values per sample, where numpy calls would cost more than the arithmetic)."""
+    values per sample, where numpy calls would cost more than the arithmetic), sampled at the
+    instants of ``clock``."""
 
-    def __init__(self, params: ChannelParams, size: int) -> None:
+    def __init__(self, params: ChannelParams, size: int, clock: _Clock) -> None:
         self.params = params
+        self.clock = clock
         self.value = [0.0] * size
-        self.next_time_s = 0.0
-        # due at t >= next - tolerance: times are sums of the physics step
-        self._tolerance = 1e-6 * params.sample_time
-
-    def due(self, time_s: float) -> bool:
-        if time_s + self._tolerance < self.next_time_s:
-            return False
-        self.next_time_s += self.params.sample_time
-        if self.next_time_s + self._tolerance <= time_s:  # first sample, or a late call
-            self.next_time_s = time_s + self.params.sample_time
-        return True
+        self._bias, self._noise_std, self._quantum = params.bias, params.noise_std, params.quantum
 
     def read(self, true_values: list[float], noise: _NoiseStream) -> list[float]:
         """Store and return one noisy, biased, quantised reading of ``true_values``."""
-        p = self.params
+        bias, std, quantum = self._bias, self._noise_std, self._quantum
         value = self.value
+        draws = noise.take(len(value)) if std > 0.0 else None
         for i, true in enumerate(true_values):
-            reading = true + p.bias
-            if p.noise_std > 0.0:
-                reading += p.noise_std * noise.take()
-            if p.quantum > 0.0:
-                reading = round(reading / p.quantum) * p.quantum
+            reading = true + bias
+            if draws is not None:
+                reading += std * draws[i]
+            if quantum > 0.0:
+                reading = round(reading / quantum) * quantum
             value[i] = reading
         return value
+
+    def read_one(self, true_value: float, noise: _NoiseStream) -> float:
+        """:meth:`read` of a one-value channel; returns the reading."""
+        reading = true_value + self._bias
+        if self._noise_std > 0.0:
+            reading += self._noise_std * noise.take(1)[0]
+        if self._quantum > 0.0:
+            reading = round(reading / self._quantum) * self._quantum
+        self.value[0] = reading
+        return reading
 
     def reset(self) -> None:
         """Back to the state after construction."""
         self.value[:] = [0.0] * len(self.value)
-        self.next_time_s = 0.0
 
 
 class Sensors:
@@ -165,13 +197,23 @@ class Sensors:
         self.params = params
         self.seed = seed
         self._noise = _NoiseStream(seed, block=_NOISE_BLOCK)
-        self._wheel_speed = _Channel(params.wheel_speed, 4)
-        self._yaw_rate = _Channel(params.yaw_rate, 1)
-        self._accel_long = _Channel(params.accel_long, 1)
-        self._accel_lat = _Channel(params.accel_lat, 1)
-        self._steer = _Channel(params.steer_wheel_angle, 1)
-        self._pressure = _Channel(params.pressure, 4)
+        clocks: dict[float, _Clock] = {}
+
+        def channel(channel_params: ChannelParams, size: int) -> _Channel:
+            period = channel_params.sample_time
+            return _Channel(channel_params, size, clocks.setdefault(period, _Clock(period)))
+
+        self._wheel_speed = channel(params.wheel_speed, 4)
+        self._yaw_rate = channel(params.yaw_rate, 1)
+        self._accel_long = channel(params.accel_long, 1)
+        self._accel_lat = channel(params.accel_lat, 1)
+        self._steer = channel(params.steer_wheel_angle, 1)
+        self._pressure = channel(params.pressure, 4)
+        self._clocks = tuple(clocks.values())
         self.measurements = Measurements()
+        # per-sample writes of the measurement arrays as plain floats
+        self._wheel_speed_out = memoryview(self.measurements.wheel_speed_rad_s)
+        self._pressure_out = memoryview(self.measurements.pressure_pa)
 
     def sample(self, physics: Any, time_s: float, *, pressure_pa: np.ndarray,
                actuator_fault: np.ndarray, steer_wheel_angle_rad: float) -> Measurements:
@@ -184,28 +226,34 @@ class Sensors:
         noise = self._noise
         m = self.measurements
         m.time_s = time_s
-        if self._wheel_speed.due(time_s):
-            m.wheel_speed_rad_s[:] = self._wheel_speed.read(physics.wheel_speed_rad_s.tolist(), noise)
-        if self._yaw_rate.due(time_s):
-            m.yaw_rate_rad_s = self._yaw_rate.read([physics.yaw_rate_rad_s], noise)[0]
+        for clock in self._clocks:
+            clock.tick(time_s)
+        if self._wheel_speed.clock.now:
+            out = self._wheel_speed_out
+            out[0], out[1], out[2], out[3] = self._wheel_speed.read(physics.wheel_speed_rad_s.tolist(), noise)
+        if self._yaw_rate.clock.now:
+            m.yaw_rate_rad_s = self._yaw_rate.read_one(physics.yaw_rate_rad_s, noise)
         accel = physics.accel_body_mps2
-        if self._accel_long.due(time_s):
-            m.accel_long_mps2 = self._accel_long.read([float(accel[0])], noise)[0]
-        if self._accel_lat.due(time_s):
-            m.accel_lat_mps2 = self._accel_lat.read([float(accel[1])], noise)[0]
-        if self._steer.due(time_s):
-            m.steer_wheel_angle_rad = self._steer.read([steer_wheel_angle_rad], noise)[0]
-        if self._pressure.due(time_s):
-            m.pressure_pa[:] = self._pressure.read(pressure_pa.tolist(), noise)
-        np.copyto(m.actuator_fault, actuator_fault)
+        if self._accel_long.clock.now:
+            m.accel_long_mps2 = self._accel_long.read_one(float(accel[0]), noise)
+        if self._accel_lat.clock.now:
+            m.accel_lat_mps2 = self._accel_lat.read_one(float(accel[1]), noise)
+        if self._steer.clock.now:
+            m.steer_wheel_angle_rad = self._steer.read_one(steer_wheel_angle_rad, noise)
+        if self._pressure.clock.now:
+            out = self._pressure_out
+            out[0], out[1], out[2], out[3] = self._pressure.read(pressure_pa.tolist(), noise)
+        m.actuator_fault[:] = actuator_fault
         m.true_speed_long_mps = float(physics.velocity_body_mps[0])
         m.true_sideslip_rad = float(physics.sideslip_rad)
-        np.copyto(m.true_mu, physics.mu)
+        m.true_mu[:] = physics.mu
         return m
 
     def reset(self) -> None:
         """Back to the state after construction (the generator re-seeded)."""
         self._noise.reset()
+        for clock in self._clocks:
+            clock.reset()
         for channel in (self._wheel_speed, self._yaw_rate, self._accel_long, self._accel_lat,
                         self._steer, self._pressure):
             channel.reset()

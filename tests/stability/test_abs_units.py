@@ -204,3 +204,31 @@ def test_slip_abs_never_commands_below_its_floor_while_controlling(default_param
 def test_slip_abs_floor_must_lie_below_the_braking_threshold(make_params):
     with pytest.raises(ValueError, match="abs_slip.min_pressure"):
         make_params(abs_slip={"min_pressure_bar": 1.0})
+
+
+def test_targets_follow_a_changing_friction_estimate_and_reset(default_params, vehicle_data):
+    """Both designs recompute a wheel's target only when its friction estimate changed: the
+    targets must still track every change, and start again after reset."""
+    table = default_params.antilock
+    factor = -default_params.abs_slip.target_fraction * np.array(
+        [1, 1, default_params.abs_slip.rear_target_fraction, default_params.abs_slip.rear_target_fraction])
+    slip_abs, rule_abs = _slip(default_params, vehicle_data), _rule(default_params)
+    idle = dict(measured_pa=np.zeros(4), slip=np.zeros(4), wheel_accel_mps2=np.zeros(4), speed_mps=20.0)
+    for mu in (np.ones(4), np.array([1.0, 0.3, 1.0, 0.3]), np.array([0.2, 0.3, 1.1, 0.3]), np.ones(4)):
+        slip_abs.update(np.zeros(4), friction=mu, load_n=np.full(4, 5000.0), hold=np.zeros(4, bool),
+                        limited=np.zeros(4, bool), accel_mps2=0.0, **idle)
+        rule_abs.update(np.zeros(4), friction=mu, **idle)
+        peak = np.interp(mu, table.peak_friction_points, table.peak_slip_points)
+        np.testing.assert_allclose(slip_abs.target_slip, factor * peak, rtol=1e-12)
+        np.testing.assert_allclose(rule_abs.slip_threshold,
+                                   default_params.abs_rule.slip_threshold_factor * peak, rtol=1e-12)
+    slip_abs.reset()
+    rule_abs.reset()
+    assert not slip_abs.target_slip.any() and not rule_abs.slip_threshold.any()
+    slip_abs.update(np.zeros(4), friction=np.ones(4), load_n=np.full(4, 5000.0), hold=np.zeros(4, bool),
+                    limited=np.zeros(4, bool), accel_mps2=0.0, **idle)
+    rule_abs.update(np.zeros(4), friction=np.ones(4), **idle)
+    peak = np.interp(1.0, table.peak_friction_points, table.peak_slip_points)
+    np.testing.assert_allclose(slip_abs.target_slip, factor * peak, rtol=1e-12)
+    np.testing.assert_allclose(rule_abs.slip_threshold,
+                               default_params.abs_rule.slip_threshold_factor * peak, rtol=1e-12)

@@ -111,3 +111,40 @@ def test_reads_a_real_car():
                                          actuator_fault=np.zeros(4, bool), steer_wheel_angle_rad=0.0)
     np.testing.assert_allclose(m.wheel_speed_rad_s * physics.rolling_radius_m, 15.0, rtol=1e-3)
     assert m.true_speed_long_mps == pytest.approx(15.0)
+
+
+def test_noise_is_the_generator_sequence_in_channel_order_across_blocks():
+    """Wheel speeds, yaw rate and pressures are noisy here: each sample takes four wheel-speed
+    draws, one yaw-rate draw, then four pressure draws, straight from the seeded generator, also
+    where a draw block (4096 draws) runs out in the middle of a channel."""
+    zero = {"noise_std": 0.0, "bias": 0.0, "quantum": 0.0}
+    params = _params(wheel_speed={"noise_std": 0.5, "bias": 0.0, "quantum": 0.0, "sample_time_ms": 1.0},
+                     yaw_rate={"noise_std": 0.01, "bias": 0.0, "quantum": 0.0, "sample_time_ms": 1.0},
+                     pressure={"noise_std": 1e4, "bias": 0.0, "quantum": 0.0, "sample_time_ms": 1.0},
+                     **{c: dict(zero) for c in ("accel_long", "accel_lat", "steer_wheel_angle")})
+    sensors, car = Sensors(params, seed=3), _car()
+    n = 520  # 9 draws a sample: the block runs out after the first wheel speed of sample 455
+    draws = np.empty((n, 9))
+    for k in range(n):
+        m = _sample(sensors, car, k * 1e-3)
+        draws[k, :4] = (m.wheel_speed_rad_s - car.wheel_speed_rad_s) / 0.5
+        draws[k, 4] = (m.yaw_rate_rad_s - car.yaw_rate_rad_s) / 0.01
+        draws[k, 5:] = (m.pressure_pa - 50e5) / 1e4
+    expected = np.random.default_rng(3).standard_normal(9 * n).reshape(n, 9)
+    np.testing.assert_allclose(draws, expected, rtol=1e-6, atol=1e-6)
+
+
+def test_channels_of_different_periods_keep_their_own_instants():
+    params = _params(accel_long={"sample_time_ms": 2.0, "noise_std": 0.0, "quantum": 0.0},
+                     accel_lat={"sample_time_ms": 10.0, "noise_std": 0.0, "quantum": 0.0},
+                     yaw_rate={"sample_time_ms": 2.0, "noise_std": 0.0, "quantum": 0.0})
+    sensors, car = Sensors(params, seed=0), _car()
+    seen = []
+    for k in range(12):
+        car.accel_body_mps2[:2] = float(k)
+        car.yaw_rate_rad_s = float(k)
+        m = _sample(sensors, car, k * 1e-3)
+        seen.append((m.accel_long_mps2, m.yaw_rate_rad_s, m.accel_lat_mps2))
+    assert [s[0] for s in seen] == [0, 0, 2, 2, 4, 4, 6, 6, 8, 8, 10, 10]
+    assert [s[1] for s in seen] == [s[0] for s in seen]  # the same period: the same instants
+    assert [s[2] for s in seen] == [0.0] * 10 + [10.0] * 2
