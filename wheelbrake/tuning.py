@@ -34,7 +34,7 @@ from wheelbrake.actuator_params import ActuatorParams
 from wheelbrake.bank import DEFAULT_SAMPLE_TIME_S
 from wheelbrake.controller_params import PIDParams
 from wheelbrake.openloop import static_equilibrium
-from wheelbrake.parameters import load, quantity
+from wheelbrake.parameters import PA_PER_BAR, load, quantity
 from wheelbrake.paths import CONTROLLERS_DIR, model_file
 from wheelbrake.plant import PlantBank
 
@@ -276,6 +276,6 @@ def retune(params: ActuatorParams, setpoints_pa: Sequence[float], *, kp_grid: Se
                 best = RetuneResult(setpoint, gains, m.time_to_2pct_s, m.overshoot_pa,
                                     m.steady_state_error_pa, m.peak_current_a)
         if best is None:
-            raise ValueError(f"no grid point meets the bounds at {setpoint / 1e5:g} bar")
+            raise ValueError(f"no grid point meets the bounds at {setpoint / PA_PER_BAR:g} bar")
         results.append(best)
     return results
