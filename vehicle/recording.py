@@ -14,6 +14,9 @@ Every time series goes out in one ``send_columns`` call per entity on the ``sim_
     plots/slip/{FL..RR}, plots/wheel_speed/{FL..RR}, plots/yaw_rate/{actual,reference},
     plots/sideslip, plots/pressure/{FL..RR}/{setpoint,actual}, plots/current/{FL..RR},
     plots/steer, plots/accel/{longitudinal,lateral}, plots/speed/{actual,reference}
+    plots/slip/{FL..RR}/target       the ABS's target slip
+    ecu/<signal>[/{FL..RR}]          every signal of the ECU (stability.Supervisor.signals()) at its
+                                     rate: estimates, targets, active flags (0/1), arbitration
     events                           text: brake onset, ABS/ESC activity, verdicts
 
 The file carries a default blueprint (3D view beside the plots) and is written atomically.
@@ -68,12 +71,20 @@ def blueprint() -> rrb.Blueprint:
         ),
         rrb.TimeSeriesView(origin="plots/current", name="motor current (A)"),
     )
+    ecu = rrb.Vertical(
+        rrb.TimeSeriesView(origin="ecu/abs_active", name="ABS active (0/1)"),
+        rrb.TimeSeriesView(origin="ecu/esc_active", name="ESC active (0/1)"),
+        rrb.TimeSeriesView(origin="ecu/yaw_moment_demand_nm", name="ESC yaw-moment demand (N m)"),
+        rrb.TimeSeriesView(origin="ecu/friction", name="friction estimate (1)"),
+        rrb.TimeSeriesView(origin="ecu/source", name="arbitration source per wheel"),
+        name="ECU",
+    )
     scene = rrb.Vertical(
         rrb.Spatial3DView(origin="world", name="scene"),
         rrb.TextLogView(origin="events", name="events"),
         row_shares=[3, 1],
     )
-    return rrb.Blueprint(rrb.Horizontal(scene, plots, column_shares=[2, 3]), collapse_panels=True)
+    return rrb.Blueprint(rrb.Horizontal(scene, rrb.Tabs(plots, ecu), column_shares=[2, 3]), collapse_panels=True)
 
 
 def write_recording(result: Result, path: str | Path) -> Path:
@@ -112,6 +123,10 @@ def _send(rec: rr.RecordingStream, result: Result) -> None:
     _scalar(rec, "plots/speed/actual", time, s["speed_mps"])
     if "ecu_reference_speed_mps" in s:
         _scalar(rec, "plots/speed/reference", ecu_time, s["ecu_reference_speed_mps"])
+    if "ecu_abs_target_slip" in s:
+        for i, c in enumerate(CORNERS):
+            _scalar(rec, f"plots/slip/{c}/target", ecu_time, s["ecu_abs_target_slip"][:, i])
+    _send_ecu(rec, s, ecu_time)
     _scalar(rec, "plots/accel/longitudinal", time, s["accel_long_mps2"])
     _scalar(rec, "plots/accel/lateral", time, s["accel_lat_mps2"])
     if result.events:
@@ -121,6 +136,22 @@ def _send(rec: rr.RecordingStream, result: Result) -> None:
             indexes=[rr.TimeColumn("sim_time", duration=np.asarray(times, dtype=float))],
             columns=rr.TextLog.columns(text=list(texts)),
         )
+
+
+def _send_ecu(rec: rr.RecordingStream, s: dict[str, np.ndarray], ecu_time: rr.TimeColumn) -> None:
+    """Every ECU signal (series ``ecu_<name>``, on the ECU's time base) as ``ecu/<name>``, per-wheel
+    signals as ``ecu/<name>/{FL..RR}``, other vectors as ``ecu/<name>/<index>``; flags as 0/1."""
+    for key, values in s.items():
+        if not key.startswith("ecu_") or key == "ecu_time_s":
+            continue
+        entity = "ecu/" + key[len("ecu_"):]
+        values = np.asarray(values, dtype=float).reshape(len(s["ecu_time_s"]), -1)
+        if values.shape[1] == 1:
+            _scalar(rec, entity, ecu_time, values[:, 0])
+            continue
+        names = CORNERS if values.shape[1] == len(CORNERS) else [str(j) for j in range(values.shape[1])]
+        for j, name in enumerate(names):
+            _scalar(rec, f"{entity}/{name}", ecu_time, values[:, j])
 
 
 def _xyzw(wxyz: np.ndarray) -> np.ndarray:

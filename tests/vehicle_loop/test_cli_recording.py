@@ -168,3 +168,23 @@ def test_electric_actuators_record_their_motor_current(tmp_path, capsys):
     currents = {c: _scalars(rrd, f"/plots/current/{c}") for c in CORNERS}
     for c, current in currents.items():
         assert current.size == 1001 and np.abs(current).max() > 1.0, c  # the motors work to build pressure
+
+
+def test_recording_holds_the_ecus_signals_at_its_rate(tmp_path):
+    """ABS stop: the ECU's reference speed, slip estimates and targets, active flags and ESC state are
+    recorded at the ECU rate (5 ms) over the whole run; ABS is seen active on the front wheels."""
+    rrd = tmp_path / "abs.rrd"
+    assert main(["run", "abs_dry_100kmh", "--set", "duration=1.5", "--rrd", str(rrd), "--quiet"]) == 0
+    times = _times_by_entity(rrd)
+    n_ecu = int(round(1.5 / 5e-3))
+    entities = ["/ecu/reference_speed_mps", "/ecu/yaw_rate_reference_rad_s", "/ecu/esc_active",
+                "/ecu/yaw_moment_demand_nm"]
+    entities += [f"/ecu/{name}/{c}" for name in ("slip", "abs_target_slip", "abs_active", "friction")
+                 for c in CORNERS]
+    entities += [f"/plots/slip/{c}/target" for c in CORNERS]
+    for entity in entities:
+        t = times[entity]
+        assert t.size >= n_ecu and t[0] == 0.0 and t[-1] == pytest.approx(1.5, abs=5e-3), entity
+    assert _scalars(rrd, "/ecu/abs_active/FL").max() == 1.0
+    assert _scalars(rrd, "/ecu/abs_target_slip/FL").min() < -0.03
+    assert _scalars(rrd, "/ecu/reference_speed_mps")[0] == pytest.approx(100 / 3.6, rel=0.02)
