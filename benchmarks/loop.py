@@ -9,8 +9,9 @@ joints and the tire forces of the initial state held (the car stays up), which a
 constraint solve: MuJoCo's own share of the loop. Each wall time is the best of ``--repeat``
 rounds, the loops interleaved in every round so that a change in machine load hits all alike.
 ``parts_us_per_step`` splits one run by component (each part's method wrapped with a timer,
-~0.2 us a call charged to the part); ``ratio_with_ideal_actuators`` repeats the maneuver with
-ideal actuators. Usage: ``python benchmarks/loop.py [--repeat 5] [--profile]``.
+~0.2 us a call charged to the part; the compiled stretches between Python events in one part);
+``ratio_with_ideal_actuators`` repeats the maneuver with ideal actuators.
+Usage: ``python benchmarks/loop.py [--repeat 5] [--profile]``.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ import time
 import mujoco
 
 from stability.supervisor import Supervisor
+from vehicle import runner
 from vehicle.physics import VehiclePhysics
 from vehicle.runner import _actuator_bank, run
 from vehicle.scenario import load_scenario
@@ -62,7 +64,8 @@ def bare_loops(scenario, steps: int) -> dict[str, object]:
 
 def in_loop_us_per_step(scenario, steps: int) -> dict[str, float]:
     """Where the loop's time goes (us per physics step), from one run with each part's method
-    wrapped with a timer."""
+    wrapped with a timer: the steps run in Python charge VehiclePhysics.step and the bank's step,
+    the compiled stretches (vehicle.held_steps) charge ``compiled_stretches``."""
     probe = _actuator_bank(scenario)
     targets = {
         "vehicle_physics": (VehiclePhysics, "step"),
@@ -81,6 +84,8 @@ def in_loop_us_per_step(scenario, steps: int) -> dict[str, float]:
             return out
         return wrapper
 
+    targets["compiled_stretches"] = (runner, "held_steps")  # bank, brake gain, car and rows between events
+    spent["compiled_stretches"] = 0.0
     for name, (cls, attribute) in targets.items():
         originals[name] = getattr(cls, attribute)
         setattr(cls, attribute, timed(name, originals[name]))

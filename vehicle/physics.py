@@ -599,6 +599,15 @@ class VehiclePhysics:
         if status != _OK:
             self._check(status, (brake_torque_nm, drive_torque_nm))
 
+    def kernel_arrays(self) -> tuple[np.ndarray, ...]:
+        """The arrays ``_step`` takes around the brake and drive torques: (address, layout, constants,
+        state) before them, (steering state, steering geometry) after; for compiled loops that call it."""
+        return self._address, self._layout, self._prm, self._state, self._steer_state, self._steer_geometry
+
+    def raise_status(self, status: int, *, brake_torque_nm: np.ndarray, drive_torque_nm: np.ndarray) -> None:
+        """Raise the error of a ``_step`` status code, as :meth:`step` does (nothing for a good step)."""
+        self._check(status, (brake_torque_nm, drive_torque_nm))
+
     def _check(self, status: int, value: object = ()) -> None:
         """Raise the SimulationError a kernel's status code stands for (nothing for _OK)."""
         if status == _OK:

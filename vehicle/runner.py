@@ -13,10 +13,17 @@ Every signal is buffered in arrays preallocated for the whole run (every ``rates
 ECU's own signals, ``ecu_*``, at its ticks, on the time base ``ecu_time_s``), one compiled row copy
 a sample (vehicle.signal_buffer); nothing is allocated or logged per step, and the loop binds its
 callees once, so that a step costs little beyond their calls (~3 us, measured by stubbing them out
-in benchmarks/loop.py's maneuver). A run ends at ``duration`` or, with ``stop_at_rest``, at the
-first sample at rest after brake onset. Unphysical values (non-finite, pressures outside
-[0, checks.max_pressure]) raise SimulationError naming the time and the signal. Runs are
-deterministic: the only randomness is the sensors' generator, seeded from the scenario.
+in benchmarks/loop.py's maneuver). With an electro-hydraulic bank and an open-loop steering profile
+(the driver's steering and pedal then sampled into tables once per run), the steps between two
+events that need Python (an ECU tick, a fault onset, a stuck corner, the speed hold's driver tick,
+a change of the drive, a check) run in one compiled call each (vehicle.held_steps), the same
+numbers bit for bit as the per-step loop (``compiled_loop=False``, the reference path). Measured
+in benchmarks/loop.py's maneuver on the project's 2-core machine: 17.9-18.3 us a step against
+21.5-23.3 us for the reference path (bare mj_step 4.5-4.7 us). A run ends at ``duration`` or,
+with ``stop_at_rest``, at the first sample at rest after brake onset. Unphysical values
+(non-finite, pressures outside [0, checks.max_pressure]) raise SimulationError naming the time
+and the signal. Runs are deterministic: the only randomness is the sensors' generator, seeded
+from the scenario.
 """
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ from stability.supervisor import Supervisor
 from vehicle import driver as drv
 from vehicle.driveline import Driveline
 from vehicle.fmvss126 import process_sine_dwell, slowly_increasing_steer_angle
+from vehicle.held_steps import HELD_BANK_FAILED, HELD_PHYSICS_FAILED, held_steps
 from vehicle.metrics import CORNERS, Bound, compute_metrics, verdicts
 from vehicle.physics import VehiclePhysics
 from vehicle.scenario import Scenario, check_multiple, check_sensor_period
@@ -40,7 +48,7 @@ from vehicle.sensors import Sensors
 from vehicle.signal_buffer import SignalBuffer
 from vehicle.tire import Tire
 from vehicle.vehicle_params import VehicleParams, load_vehicle, understeer_gradient
-from wheelbrake.bank import build_actuator
+from wheelbrake.bank import ControlledBank, build_actuator
 from wheelbrake.errors import SimulationError
 from wheelbrake.valve_modulator import ValveModulatorBank
 
@@ -176,8 +184,20 @@ def _actuator_bank(scenario: Scenario) -> Any:
     )
 
 
-def run(scenario: Scenario, *, progress: bool = False) -> Result:
-    """Run ``scenario`` to its end; ``progress`` shows a tqdm bar on stderr."""
+def _held_failure(failure: int, status: int, corner: int, bank: Any, physics: VehiclePhysics,
+                  brake_torque: np.ndarray, drive: np.ndarray, j: int) -> None:
+    """Raise the error behind a compiled stretch's failure code (vehicle.held_steps.HELD_*)."""
+    if failure == HELD_BANK_FAILED:
+        bank.plant.fail(status, corner)
+    if failure == HELD_PHYSICS_FAILED:
+        physics.raise_status(status, brake_torque_nm=brake_torque, drive_torque_nm=drive)
+    raise IndexError(f"row {j} is outside the signal buffer")
+
+
+def run(scenario: Scenario, *, progress: bool = False, compiled_loop: bool = True) -> Result:
+    """Run ``scenario`` to its end; ``progress`` shows a tqdm bar on stderr. ``compiled_loop``: run the
+    steps between Python events in one compiled call (vehicle.held_steps) where the run allows it;
+    False keeps every step in Python (the reference path; the numbers are the same bit for bit)."""
     rates = scenario.rates
     dt = rates.physics_dt
     driver_every = check_multiple(rates.driver_dt, dt, name="rates.driver_dt")
@@ -257,22 +277,40 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
     supply_from_pedal = bank.supply_from_pedal if isinstance(bank, ValveModulatorBank) else None
     drive = no_drive
     steer = brake_demand = 0.0
+    held = None  # what the compiled stretches take (vehicle.held_steps), where the run allows them
+    if compiled_loop and isinstance(bank, ControlledBank) and not isinstance(steering, drv.PathSteer):
+        ticks = [tick * dt for tick in range(0, n_steps, driver_every)]
+        steer_list, pedal_list = [steer_at(tick) for tick in ticks], [brake_at(tick) for tick in ticks]
+        bank_state, sample_arguments = bank.kernel_arguments()
+        held = (np.array([driver_every, ecu_every, record_every, _CHECK_EVERY, hold], dtype=np.int64),
+                np.array([dt, drive_until, rest_from, rest_speed]), np.array(steer_list, dtype=float),
+                np.array(pedal_list, dtype=float), loop_values, setpoint, bank_state, sample_arguments[-4:])
+        held_tail = (brake_gain, brake_torque, *physics.kernel_arrays(), buffers.copy_table())
+        clock, schedule, plant = bank.clock, bank.schedule, bank.plant
     record(0)
     j = 1
     checked = 0
+    driving = False  # drive is the driveline's torque
+    k = 0
     try:
-        for step in range(1, n_steps + 1):
-            k = step - 1
+        while k < n_steps:
             t = k * dt
             if k % driver_every == 0:
-                steer = loop_values[_STEER] = steer_at(t)
-                brake_demand = loop_values[_PEDAL] = brake_at(t)
+                if held is None:
+                    steer = loop_values[_STEER] = steer_at(t)
+                    brake_demand = loop_values[_PEDAL] = brake_at(t)
+                else:
+                    steer = loop_values[_STEER] = steer_list[k // driver_every]
+                    brake_demand = loop_values[_PEDAL] = pedal_list[k // driver_every]
                 if t >= drive_until:
                     drive = no_drive
+                    driving = False
                 elif hold:
                     drive = driveline.hold_speed(target_speed, float(speed), driver_dt)
+                    driving = True
                 else:
                     drive = driveline.throttle(throttle)
+                    driving = True
             if k % ecu_every == 0:
                 demand.steer_wheel_angle_rad = steer
                 demand.brake_pressure_pa = brake_demand
@@ -284,13 +322,28 @@ def run(scenario: Scenario, *, progress: bool = False) -> Result:
                 loop_values[_ECU_TIME] = t
                 ecu_buffers.record(j_ecu)
                 j_ecu += 1
-            np.multiply(bank_step(setpoint, dt), brake_gain, out=brake_torque)
-            physics_step(brake_torque_nm=brake_torque, drive_torque_nm=drive, steer_wheel_angle_rad=steer)
-            loop_values[_TIME] = step * dt
-            at_rest = t >= rest_from and speed < rest_speed
-            if step % record_every == 0 or at_rest:
-                record(j)
-                j += 1
+            if held is not None and bank.kernel_ready(dt):
+                sample_every = bank.steps_per_sample
+                done, j, plant.time_s, failure, status, corner, at_rest = held_steps(
+                    k, n_steps, clock.steps, sample_every, driving, plant.time_s, schedule.next_onset_s, *held,
+                    None if clock.steps % sample_every else sample_arguments, drive, *held_tail, j)
+                clock.steps += done
+                k += done
+                if failure:
+                    _held_failure(failure, status, corner, bank, physics, brake_torque, drive, j)
+                steer = steer_list[(k - 1) // driver_every]
+                brake_demand = pedal_list[(k - 1) // driver_every]
+                step = k
+            else:
+                step = k + 1
+                np.multiply(bank_step(setpoint, dt), brake_gain, out=brake_torque)
+                physics_step(brake_torque_nm=brake_torque, drive_torque_nm=drive, steer_wheel_angle_rad=steer)
+                loop_values[_TIME] = step * dt
+                at_rest = t >= rest_from and speed < rest_speed
+                if step % record_every == 0 or at_rest:
+                    record(j)
+                    j += 1
+                k = step
             if step % _CHECK_EVERY == 0 or at_rest:
                 _check(buffers, checked, j, max_pressure)
                 checked = j

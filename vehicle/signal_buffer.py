@@ -39,6 +39,23 @@ def _gather(table, j):
     return True
 
 
+@njit(cache=True)
+def _scatter_columns(rows, count, columns, sizes, out):
+    """Rows 0..count of the float64 ``rows`` (n, F) into ``out``, signal after signal: signal s takes
+    ``sizes[s]`` consecutive entries of ``columns`` and fills (count, sizes[s]) C-ordered in ``out``."""
+    for r in range(count):
+        row = rows[r]
+        e = 0
+        base = 0
+        for s in range(sizes.shape[0]):
+            size = sizes[s]
+            destination = base + r * size
+            for q in range(size):
+                out[destination + q] = row[columns[e + q]]
+            e += size
+            base += count * size
+
+
 class SignalBuffer:
     """``n`` preallocated rows of named signals, each row filled by one compiled copy.
 
@@ -106,6 +123,13 @@ class SignalBuffer:
         if not _gather(self._table, j):
             raise IndexError(f"row {j} is outside the buffer's {self.n} rows")
 
+    def copy_table(self) -> np.ndarray:
+        """The copy table (int64) that ``_gather(table, j)`` fills row ``j`` from, once allocated
+        (for compiled loops that record rows themselves)."""
+        if self._table is None:
+            raise RuntimeError("allocate() the buffer before taking its copy table")
+        return self._table
+
     def _block_rows(self, b: int, start: int, stop: int) -> np.ndarray:
         """Rows start..stop of block ``b`` as its dtype, shape (rows, block size): a view."""
         block = self._blocks[b]
@@ -118,8 +142,22 @@ class SignalBuffer:
         return np.ascontiguousarray(columns[:, index.reshape(-1)].reshape(stop - start, *shape))
 
     def series(self, count: int) -> dict[str, np.ndarray]:
-        """Every named signal over the first ``count`` samples (fresh arrays)."""
-        return {name: self.signal(name, 0, count) for name in self._signals}
+        """Every named signal over the first ``count`` samples (fresh arrays; the float64 ones cut in
+        one compiled pass over the rows into one new array, measured 2.5 ms against 6.5 ms signal by
+        signal for the closed loop's 10 000 rows)."""
+        floats = [name for name, (b, _, _) in self._signals.items() if self._blocks[b].dtype == np.float64]
+        columns = [self._start[self._signals[name][0]] // 8 + self._signals[name][1].reshape(-1) for name in floats]
+        sizes = np.array([c.size for c in columns], dtype=np.int64)
+        out = np.empty(count * int(sizes.sum()))
+        if floats and count:
+            _scatter_columns(self._rows[:, :self._float_bytes].view(np.float64), count, np.concatenate(columns),
+                             sizes, out)
+        cut: dict[str, np.ndarray] = {}
+        start = 0
+        for name, size in zip(floats, sizes.tolist()):
+            cut[name] = out[start:start + count * size].reshape(count, *self._signals[name][2])
+            start += count * size
+        return {name: cut[name] if name in cut else self.signal(name, 0, count) for name in self._signals}
 
     def first_nonfinite(self, start: int, stop: int) -> tuple[int, str] | None:
         """(row, signal name) of the first non-finite recorded float in rows start..stop, or None."""

@@ -95,14 +95,24 @@ def per_corner(
     params: ParamsArg, n_corners: int, loader: Callable[[Path], T], *, folder: Path = ACTUATORS_DIR
 ) -> list[T]:
     """Expand ``params`` (one file/parameter set, or a list of 1 or ``n_corners`` of them) to one
-    loaded parameter set per corner. File names resolve in ``folder``; already loaded parameter
+    loaded parameter set per corner. File names resolve in ``folder`` and each file is read once
+    (corners naming the same file share its frozen parameter set); already loaded parameter
     objects pass through."""
     if not isinstance(n_corners, int) or n_corners < 1:
         raise ValueError(f"n_corners must be an integer >= 1, got {n_corners!r}")
     items = list(params) if isinstance(params, (list, tuple)) else [params]
     if len(items) not in (1, n_corners):
         raise ValueError(f"params must name 1 or n_corners = {n_corners} parameter sets, got {len(items)}")
-    loaded = [loader(model_file(p, folder)) if isinstance(p, (str, Path)) else p for p in items]
+    files: dict[Path, T] = {}  # each named file read once
+    loaded = []
+    for p in items:
+        if isinstance(p, (str, Path)):
+            path = model_file(p, folder)
+            if path not in files:
+                files[path] = loader(path)
+            loaded.append(files[path])
+        else:
+            loaded.append(p)
     return loaded * n_corners if len(loaded) == 1 else loaded
 
 
@@ -372,6 +382,28 @@ class ControlledBank:
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
         """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
         return self._advance(setpoint_pa, True, self.reference.state, dt)
+
+    @property
+    def steps_per_sample(self) -> int:
+        """Steps between two controller samples (0 until the first step binds ``dt``)."""
+        return self._steps_per_sample
+
+    def kernel_ready(self, dt: float) -> bool:
+        """True when the next :meth:`step` of ``dt`` s is one compiled kernel call and its bookkeeping:
+        ``dt`` bound, no fault onset due, no stuck corner. Such a step is, on :meth:`kernel_arguments`
+        (bank_state, sample_arguments), ``sample_step(setpoint, bank_state, *sample_arguments, dt)``
+        when ``clock.steps`` is a multiple of :attr:`steps_per_sample`, else ``hold_step(setpoint,
+        bank_state, *sample_arguments[-4:], dt)`` (wheelbrake.controlled_step), then
+        ``clock.steps += 1`` and ``plant.time_s += dt``."""
+        return dt == self.clock.dt and not self._any_stuck and self.clock.steps * dt < self.schedule.next_onset_s
+
+    def kernel_arguments(self) -> tuple[np.ndarray, tuple[Any, ...]]:
+        """(bank_state, sample_arguments) of :meth:`kernel_ready`: the bank state (BANK_COUNT, N); what
+        sample_step takes between it and dt with the setpoint filtered, ending with the plant's
+        coefficients, P-V table, state and stuck flags."""
+        r = self.reference
+        return (self._bank,
+                (self._settings, self.released, r.settings, r.state, True, r.state, *self._sample_args))
 
     def step_reference(self, target_pa: np.ndarray, pd: np.ndarray, pd_dot: np.ndarray,
                        pd_ddot: np.ndarray, dt: float) -> np.ndarray:

@@ -69,3 +69,33 @@ def test_record_outside_the_rows_raises():
     for j in (2, -1):
         with pytest.raises(IndexError, match="outside"):
             buf.record(j)
+
+
+def test_series_cuts_fresh_contiguous_arrays_equal_to_signal():
+    """series() (float signals cut in one compiled pass) gives what signal() gives, each signal its
+    own C-contiguous array (writing one leaves the others and the buffer alone); 0 rows work."""
+    owner = Owner()
+    buf = SignalBuffer(6)
+    buf.add_array("column", owner.state[:, 2])
+    buf.add_array("block", owner.state[:, 1:4])
+    buf.add_array("flags", owner.flags)
+    buf.add_array("speed", owner.speed)
+    buf.add_array("vector", owner.vector)
+    buf.allocate()
+    for j in range(5):
+        owner.state[:] = np.sin(np.arange(20.0) + j).reshape(4, 5)
+        owner.vector[:] = np.cos(np.arange(6.0) * j)
+        owner.flags[:] = [j % 2 == 0, True, False, j == 3]
+        owner.speed[()] = 0.25 * j
+        buf.record(j)
+    out = buf.series(5)
+    assert list(out) == ["column", "block", "flags", "speed", "vector"]
+    for name, values in out.items():
+        expected = buf.signal(name, 0, 5)
+        assert values.dtype == expected.dtype and values.shape == expected.shape
+        assert values.tobytes() == expected.tobytes() and values.flags.c_contiguous
+    out["column"][:] = -1.0
+    assert buf.signal("block", 0, 5).tobytes() == out["block"].tobytes()
+    assert buf.signal("column", 0, 5)[0, 0] != -1.0
+    assert {name: values.shape for name, values in buf.series(0).items()} == {
+        "column": (0, 4), "block": (0, 4, 3), "flags": (0, 4), "speed": (0,), "vector": (0, 6)}

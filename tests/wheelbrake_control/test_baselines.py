@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from wheelbrake.bank import build_actuator
+from wheelbrake.bank import build_actuator, per_corner
 from wheelbrake.lag import LagParams
 from wheelbrake.parameters import ParameterError
 
@@ -60,6 +60,18 @@ def test_per_corner_list_length_and_bad_file(tmp_path):
         build_actuator("lag", params=bad, n_corners=1)
     with pytest.raises(ValueError, match="kind"):
         build_actuator("hydraulic", params="lag", n_corners=1)
+
+
+def test_per_corner_reads_each_named_file_once():
+    """Corners naming the same file share one loaded (frozen) parameter set, in corner order."""
+    read = []
+
+    def loader(path):
+        read.append(path.name)
+        return path.stem
+
+    assert per_corner(["lag", "lag", "ideal", "lag"], 4, loader) == ["lag", "lag", "ideal", "lag"]
+    assert read == ["lag.toml", "ideal.toml"]
 
 
 def test_repeat_runs_bit_identical():
