@@ -67,8 +67,8 @@ class ActuatorBank(Protocol):
 
 class StepClock:
     """Counts steps of one fixed ``dt`` (bound by the first step; another ``dt`` later is a
-    ValueError). Per step a bank runs ``if dt != clock.dt: clock.bind(dt)`` (an attribute
-    compare), takes the step's start time ``clock.steps * dt`` and increments ``steps``."""
+    ValueError). Per step a bank calls :meth:`begin` (attribute compares only), or does the same
+    itself where binding ``dt`` sets up more than the clock."""
 
     def __init__(self) -> None:
         self.dt: float | None = None
@@ -86,6 +86,16 @@ class StepClock:
     def reset(self) -> None:
         """Back to time 0; the bound ``dt`` stays."""
         self.steps = 0
+
+    def begin(self, dt: float, schedule: FaultSchedule) -> None:
+        """Start one step of ``dt`` s: bind ``dt`` on the first, count the step, and start the faults
+        of ``schedule`` due at the step's start."""
+        if dt != self.dt:
+            self.bind(dt)
+        start_s = self.steps * dt
+        self.steps += 1
+        if start_s >= schedule.next_onset_s:
+            schedule.advance(start_s)
 
 
 ParamsArg = str | Path | Any | Sequence[str | Path | Any]

@@ -104,13 +104,10 @@ class LagBank:
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
         """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
-        clock, s, m = self.clock, self.schedule, self.monitor
-        if dt != clock.dt:
-            self._bind_step(dt)
-        start_s = clock.steps * dt
-        clock.steps += 1
-        if start_s >= s.next_onset_s:
-            s.advance(start_s)
+        s, m = self.schedule, self.monitor
+        if dt != self.clock.dt:
+            self._bind_step(dt)  # binds the clock and sizes the delay line
+        self.clock.begin(dt, s)
         head = self._head
         _step_kernel(setpoint_pa, self.setpoint_pa, self.pressure_pa, self._coef, self._line, self._delay_steps,
                      head, s.masks, s.sensor_bias_pa, self.sensor.reading_pa, m.limits, m.timers, m.fault, dt)

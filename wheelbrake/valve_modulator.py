@@ -255,13 +255,8 @@ class ValveModulatorBank:
 
     def step(self, setpoint_pa: np.ndarray, dt: float) -> np.ndarray:
         """Advance by ``dt`` s towards ``setpoint_pa`` (N,) Pa (float64); return the pressure (N,) Pa."""
-        clock, s, m = self.clock, self.schedule, self.monitor
-        if dt != clock.dt:
-            clock.bind(dt)
-        start_s = clock.steps * dt
-        clock.steps += 1
-        if start_s >= s.next_onset_s:
-            s.advance(start_s)
+        s, m = self.schedule, self.monitor
+        self.clock.begin(dt, s)
         _step_kernel(setpoint_pa, self._state, self.mode, self._coef, s.masks, s.sensor_bias_pa,
                      self.sensor.reading_pa, m.limits, m.timers, m.fault, dt)
         return self.pressure_pa
