@@ -51,6 +51,8 @@ def main() -> None:
             step(brake_torque_nm=brake, drive_torque_nm=drive, steer_wheel_angle_rad=0.3 * math.sin(1e-3 * k))
 
     model = mujoco.MjModel.from_xml_path(str(params.mjcf_path))
+    model.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT  # as the simulator runs it (the
+    # file's tire-ground contacts exist only for the viewer)
     data = mujoco.MjData(model)
 
     def bare_loop() -> None:
