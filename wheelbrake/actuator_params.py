@@ -16,7 +16,6 @@ from pathlib import Path
 from wheelbrake import paths
 from wheelbrake.parameters import _NO_VALUE, ParameterError, choice, from_table, quantity, read_toml
 
-MECHANISM_KINDS = ("eccentric", "ball-screw")
 ELECTRICAL_MODES = ("ideal-current", "limited")
 
 

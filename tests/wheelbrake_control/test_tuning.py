@@ -55,3 +55,15 @@ def test_oscillation_growth_of_known_signals():
     t = np.linspace(0, 1, 2001)
     g, period = oscillation_growth(t, np.exp(0.5 * t) * np.sin(2 * math.pi * 10 * t))
     assert g == pytest.approx(math.exp(0.5 * 0.05), rel=1e-2) and period == pytest.approx(0.1, rel=1e-2)
+
+
+def test_retune_picks_the_fastest_grid_point_within_the_bounds():
+    from wheelbrake.tuning import retune
+
+    grid = dict(kp_grid=[1e-5, 3e-5], ki_ratio_grid=[2.6], kd_grid=[1e-7], current_limit=150.0,
+                duration_s=0.4, reference="filter")
+    (best,) = retune(PARAMS, [60e5], max_overshoot_pa=0.3e5, max_error_pa=0.2e5, **grid)
+    assert best.setpoint_pa == 60e5 and best.gains.kp == 3e-5  # gs_pid_tuned's 60 bar point
+    assert best.overshoot_pa <= 0.3e5 and math.isfinite(best.time_to_2pct_s)
+    with pytest.raises(ValueError, match="no grid point meets the bounds at 60 bar"):
+        retune(PARAMS, [60e5], max_overshoot_pa=-1.0, max_error_pa=0.2e5, **grid)
