@@ -112,6 +112,7 @@ def build_parts(scenario: Scenario, *, compiled_ecu: bool = True) -> LoopParts:
         path_follower=(StretchPath(tuple(steering.arrays), float(params.chassis.wheelbase),
                                    float(params.steering.ratio)) if isinstance(steering, drv.PathSteer) else None),
         pedal_at=pedal.value,
+        steer_values=None if isinstance(steering, drv.PathSteer) else steering.values, pedal_values=pedal.values,
         dt=dt, n_steps=step_count(scenario.duration, dt), driver_every=driver_every, ecu_every=ecu_every,
         record_every=record_every, drive_until=speed_control.active_until_s(onset),
         hold_speed=init.speed if speed_control.mode in ("hold", "ramp") else None,

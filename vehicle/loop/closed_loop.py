@@ -90,6 +90,8 @@ class LoopParts:
     steering follows a path, what the compiled stretches take to run its kernel
     (vehicle.loop.held_steps.StretchPath, the kernel ``steer_at`` runs), else None (``steer_at``
     depends on time only, so it may be tabulated). ``pedal_at``: brake demand (Pa) of time (s).
+    ``steer_values``, ``pedal_values``: the same functions of an array of times (s), for the
+    compiled stretches' tables (``steer_values`` None with the path follower).
     Steps: ``dt`` (s) each, ``n_steps`` in all; the driver every ``driver_every``, the ECU every
     ``ecu_every``, a recorded row every ``record_every`` steps. ``drive_until``: the driver's speed
     hold or throttle acts before this time (s); ``hold_speed``: the speed (m/s) the hold keeps at t = 0,
@@ -107,6 +109,8 @@ class LoopParts:
     steer_at: Callable[[float], float]
     path_follower: StretchPath | None
     pedal_at: Callable[[float], float]
+    steer_values: Callable[[np.ndarray], np.ndarray] | None
+    pedal_values: Callable[[np.ndarray], np.ndarray]
     dt: float
     n_steps: int
     driver_every: int
@@ -257,10 +261,9 @@ def run_loop(parts: LoopParts, *, progress: bool = False, compiled: bool = True,
     bank_arguments = None  # the bank's kernel arguments, taken at its first compiled stretch (once dt is bound)
     path = None if p.path_follower is None else tuple(p.path_follower)  # plain tuples: fast dispatch
     if runs_stretches(p, compiled):
-        ticks = range(0, n_steps, driver_every)  # the driver's inputs at its ticks, 8 bytes each
-        steer_table = (np.zeros(0) if path is not None  # the path follower steers by the car's state
-                       else np.fromiter((steer_at(tick * dt) for tick in ticks), dtype=float, count=len(ticks)))
-        pedal_table = np.fromiter((brake_at(tick * dt) for tick in ticks), dtype=float, count=len(ticks))
+        ticks = np.arange(0, n_steps, driver_every) * dt  # s; the driver's inputs at its ticks, 8 bytes each
+        steer_table = np.zeros(0) if path is not None else p.steer_values(ticks)  # a path: steered by the car's state
+        pedal_table = p.pedal_values(ticks)
         stretch = tuple(StretchArrays(
             events=np.array([driver_every, ecu_every, record_every, _CHECK_EVERY, hold], dtype=np.int64),
             limits=np.array([dt, drive_until, rest_from, rest_speed, target_speed if hold else 0.0, driver_dt,

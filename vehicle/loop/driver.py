@@ -3,8 +3,10 @@ pure-pursuit path follower on open or closed polylines.
 
 Every profile is a frozen parameter dataclass (selected in a scenario by its ``kind``) with a
 cheap ``value(time_s) -> float`` of scalar Python math, so one call per step costs well under a
-microsecond; the path follower steers by the CG's pose and speed instead, through its kernels on
-the path's arrays (vehicle.loop.pursuit), which the compiled loop calls too.
+microsecond, and ``values(times) -> array``, the same numbers bit for bit at many times in one
+numpy pass (the compiled loop's tables of the driver's ticks); the path follower steers by the
+CG's pose and speed instead, through its kernels on the path's arrays (vehicle.loop.pursuit),
+which the compiled loop calls too.
 Angles are steering-wheel angles in rad, positive to the left (ISO 8855); pressures are the
 master-cylinder-equivalent pedal demand in Pa.
 """
@@ -33,6 +35,9 @@ class NoSteer:
     def value(self, time_s: float) -> float:
         return 0.0
 
+    def values(self, times: np.ndarray) -> np.ndarray:
+        return np.zeros(times.shape)
+
 
 @dataclasses.dataclass(frozen=True)
 class ConstantSteer:
@@ -42,6 +47,9 @@ class ConstantSteer:
 
     def value(self, time_s: float) -> float:
         return self.angle
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        return np.full(times.shape, self.angle)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -57,6 +65,12 @@ class RampSteer:
             return 0.0
         angle = self.rate * (time_s - self.start)
         return max(-self.limit, min(self.limit, angle))
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        out = np.zeros(times.shape)
+        on = times > self.start
+        out[on] = np.maximum(-self.limit, np.minimum(self.limit, self.rate * (times[on] - self.start)))
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -74,6 +88,9 @@ class StepSteer:
             return self.angle
         return self.angle * (time_s - self.start) / self.rise_time
 
+    def values(self, times: np.ndarray) -> np.ndarray:
+        return _rise(times, self.start, self.angle, self.rise_time, strict=True)
+
 
 @dataclasses.dataclass(frozen=True)
 class SineSteer:
@@ -89,6 +106,13 @@ class SineSteer:
         if phase <= 0.0 or phase >= self.cycles:
             return 0.0
         return self.amplitude * math.sin(2.0 * math.pi * phase)
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        phase = (times - self.start) * self.frequency
+        out = np.zeros(times.shape)
+        on = (phase > 0.0) & (phase < self.cycles)
+        out[on] = self.amplitude * np.sin(2.0 * math.pi * phase[on])
+        return out
 
 
 @dataclasses.dataclass(frozen=True)
@@ -115,6 +139,19 @@ class SineDwellSteer:
         if local <= second_peak + self.dwell:
             return -self.amplitude
         return self.amplitude * math.sin(2.0 * math.pi * self.frequency * (local - self.dwell))
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        local = times - self.start
+        second_peak = 0.75 / self.frequency
+        out = np.zeros(times.shape)
+        on = (local > 0.0) & (local < 1.0 / self.frequency + self.dwell)
+        rising = on & (local <= second_peak)
+        held = on & ~rising & (local <= second_peak + self.dwell)
+        falling = on & ~rising & ~held
+        out[rising] = self.amplitude * np.sin(2.0 * math.pi * self.frequency * local[rising])
+        out[held] = -self.amplitude
+        out[falling] = self.amplitude * np.sin(2.0 * math.pi * self.frequency * (local[falling] - self.dwell))
+        return out
 
     @property
     def end_s(self) -> float:
@@ -148,6 +185,16 @@ class TableSteer:
         i = bisect.bisect_right(times, time_s) - 1
         w = (time_s - times[i]) / (times[i + 1] - times[i])
         return self.angle[i] + w * (self.angle[i + 1] - self.angle[i])
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        knots, angle = np.asarray(self.time), np.asarray(self.angle)
+        out = np.where(times <= knots[0], angle[0], angle[-1])
+        inside = (times > knots[0]) & (times < knots[-1])
+        t = times[inside]
+        i = np.searchsorted(knots, t, side="right") - 1
+        w = (t - knots[i]) / (knots[i + 1] - knots[i])
+        out[inside] = angle[i] + w * (angle[i + 1] - angle[i])
+        return out
 
 
 def read_steer_table(path: str | Path) -> TableSteer:
@@ -236,6 +283,9 @@ class NoBrake:
     def value(self, time_s: float) -> float:
         return 0.0
 
+    def values(self, times: np.ndarray) -> np.ndarray:
+        return np.zeros(times.shape)
+
     @property
     def onset_s(self) -> float:
         return math.inf
@@ -256,6 +306,9 @@ class PressureStep:
             return self.pressure
         return self.pressure * (time_s - self.start) / self.rise_time
 
+    def values(self, times: np.ndarray) -> np.ndarray:
+        return _rise(times, self.start, self.pressure, self.rise_time, strict=False)
+
     @property
     def onset_s(self) -> float:
         return self.start
@@ -273,6 +326,12 @@ class PressureRamp:
         if time_s < self.start:
             return 0.0
         return min(self.pressure, self.rate * (time_s - self.start))
+
+    def values(self, times: np.ndarray) -> np.ndarray:
+        out = np.zeros(times.shape)
+        on = times >= self.start
+        out[on] = np.minimum(self.pressure, self.rate * (times[on] - self.start))
+        return out
 
     @property
     def onset_s(self) -> float:
@@ -295,6 +354,18 @@ class DecelerationStep:
         """The equivalent :class:`PressureStep` for a car of this mass and brake gain."""
         pressure = mass_kg * self.deceleration * rolling_radius_m / torque_per_pa_sum
         return PressureStep(start=self.start, pressure=pressure, rise_time=self.rise_time)
+
+
+def _rise(times: np.ndarray, start: float, level: float, rise_time: float, *, strict: bool) -> np.ndarray:
+    """A linear rise from 0 at ``start`` to ``level`` over ``rise_time``, held after, at ``times``
+    (s); zero up to ``start`` (included where ``strict``), the arithmetic of the profiles' ``value``."""
+    out = np.zeros(times.shape)
+    on = times > start if strict else times >= start
+    full = on & (times >= start + rise_time)
+    ramp = on & ~full
+    out[full] = level
+    out[ramp] = level * (times[ramp] - start) / rise_time
+    return out
 
 
 BRAKE_KINDS: dict[str, type] = {

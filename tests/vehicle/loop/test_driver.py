@@ -6,12 +6,16 @@ import numpy as np
 import pytest
 
 from vehicle.loop.driver import (
+    ConstantSteer,
     DecelerationStep,
+    NoBrake,
+    NoSteer,
     PathSteer,
     PressureRamp,
     PressureStep,
     RampSteer,
     SineDwellSteer,
+    SineSteer,
     SpeedControl,
     StepSteer,
     TableSteer,
@@ -109,3 +113,24 @@ def test_deceleration_demand_becomes_pressure_through_the_brake_gain():
     # m a = sum(k_i P) / R  ->  P = m a R / sum(k_i)
     assert step.pressure == pytest.approx(2000.0 * 4.0 * 0.35 / 1e-3)
     assert step.start == 0.5 and step.rise_time == 0.2 and step.onset_s == 0.5
+
+
+@pytest.mark.parametrize("profile", [
+    NoSteer(), ConstantSteer(angle=0.3),
+    RampSteer(start=1.0, rate=-math.radians(13.5), limit=math.radians(270.0)),
+    StepSteer(start=0.5, angle=-0.4, rise_time=0.2), StepSteer(start=0.5, angle=0.4, rise_time=0.0),
+    SineSteer(start=0.25, amplitude=0.7, frequency=0.5, cycles=2.5),
+    SineDwellSteer(start=1.0, amplitude=math.radians(141.0), frequency=0.7, dwell=0.5),
+    TableSteer(time=(0.2, 1.0, 3.0, 3.5), angle=(0.1, 1.0, -1.0, 0.25)),
+    NoBrake(), PressureStep(start=1.0, pressure=1e7, rise_time=0.1), PressureStep(start=1.0, pressure=1e7, rise_time=0.0),
+    PressureRamp(start=0.5, rate=1e6, pressure=3e6),
+], ids=lambda p: type(p).__name__)
+def test_values_at_many_times_are_value_at_each_bit_for_bit(profile):
+    """The compiled loop tabulates the driver's ticks with ``values``: the very numbers of ``value``,
+    at the ticks' times (k dt) and at every boundary of the profile."""
+    ticks = np.arange(0, 12_000, 3) * 1e-3
+    edges = np.array([0.0, 0.2, 0.25, 0.5, 0.7, 1.0, 1.1, 3.0, 3.5, 1.0 + 0.75 / 0.7, 1.0 + 0.75 / 0.7 + 0.5,
+                      1.0 + 1 / 0.7 + 0.5, 5.25, 100.0])
+    for times in (ticks, edges):
+        expected = np.array([profile.value(float(t)) for t in times])
+        assert profile.values(times).tobytes() == expected.tobytes()
