@@ -30,6 +30,7 @@ from vehicle.model.vehicle_data import (
 from wheelbrake.foundation.datafiles import TIRES_DIR, VEHICLES_DIR, model_file, note_read
 from wheelbrake.foundation.errors import NO_VALUE
 from wheelbrake.foundation.parameters import ParameterError, described, from_table, quantity, read_toml
+from wheelbrake.foundation.remembered import remembered
 
 
 @dataclasses.dataclass(frozen=True)
@@ -61,6 +62,12 @@ def load_vehicle(name_or_path: str | Path = "equinox", *, file: str | Path | Non
     if file is not None and not os.path.isfile(path):
         raise ParameterError(file, key, str(name_or_path), "no such vehicle file (beside the scenario, in the working "
                              "directory or in models/vehicles)")
+    return _load_vehicle_file(path)
+
+
+@remembered
+def _load_vehicle_file(path: Path) -> VehicleParams:
+    """The vehicle of the file at ``path`` (:func:`load_vehicle`), loaded once a process while its files stay."""
     data = from_table(VehicleFile, read_toml(path), file=path)
     suspension = data.suspension
     for axle in ("front", "rear"):

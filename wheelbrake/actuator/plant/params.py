@@ -15,6 +15,7 @@ from pathlib import Path
 
 from wheelbrake.foundation import datafiles as paths
 from wheelbrake.foundation.parameters import NO_VALUE, ParameterError, choice, from_table, quantity, read_toml
+from wheelbrake.foundation.remembered import remembered
 
 ELECTRICAL_MODES = ("ideal-current", "limited")
 
@@ -244,7 +245,12 @@ def resolve_actuator_file(path: str | Path) -> Path:
 
 def load_actuator_params(path: str | Path) -> ActuatorParams:
     """Load and validate an actuator parameter file (path or bare name in models/actuators/)."""
-    file = resolve_actuator_file(path)
+    return _load_actuator_file(resolve_actuator_file(path))
+
+
+@remembered
+def _load_actuator_file(file: Path) -> ActuatorParams:
+    """The parameters of the actuator file ``file``, loaded once a process while it stays."""
     return actuator_params_from_table(read_toml(file), file=file)
 
 
