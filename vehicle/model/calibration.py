@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import functools
+
+import numpy as np
+
 from stability.measurements import EcuVehicleData
 from vehicle.model.physics import VehiclePhysics
-from vehicle.model.tire import Tire
+from vehicle.model.road import SURFACE_COLUMNS
+from vehicle.model.tire import Tire, TireParams
 from vehicle.model.understeer import understeer_gradient
 from vehicle.model.vehicle_params import VehicleParams
 
@@ -28,8 +33,15 @@ def ecu_vehicle_data(params: VehicleParams, physics: VehiclePhysics, tire: Tire)
         rolling_radius_per_load=tp.rolling_radius_factor / tp.vertical_stiffness,
         wheel_spin_inertia=float(physics.model.body_inertia[spin_body][1] + physics.model.dof_armature[spin_dof]),
         steering_ratio=params.steering.ratio,
-        understeer_gradient=understeer_gradient(params, tire),
+        understeer_gradient=_understeer_gradient(params, tire.params, tire.surface_table.tobytes()),
         cornering_stiffness_rear=2.0 * tire.cornering_stiffness(float(loads[2])),
         brake_torque_per_pa=tuple(float(k) for k in params.brake_torque_per_pa),
         static_load=tuple(float(f) for f in loads),
     )
+
+
+@functools.lru_cache(maxsize=16)
+def _understeer_gradient(params: VehicleParams, tire: TireParams, surface_table: bytes) -> float:
+    """understeer_gradient of the car of ``params`` on ``tire`` over the surfaces of ``surface_table``
+    (vehicle.model.road.Surfaces, as bytes), worked out once a process (~0.7 ms a car)."""
+    return understeer_gradient(params, Tire(tire, np.frombuffer(surface_table).reshape(-1, len(SURFACE_COLUMNS))))

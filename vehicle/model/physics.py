@@ -49,7 +49,9 @@ measured side by side).
 
 from __future__ import annotations
 
+import copy
 import ctypes
+import functools
 import math
 import platform
 from pathlib import Path
@@ -580,6 +582,20 @@ def _name_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
     return index
 
 
+def _model_of(params: VehicleParams) -> mujoco.MjModel:
+    """A model of its own for a car of ``params`` (the run changes some of its arrays): a copy of the
+    one compiled for them before in this process (a sweep builds the same car run after run;
+    compiling it costs ~1.4 ms, copying it ~0.03 ms), its MJCF file's bytes part of the key."""
+    mjcf = None if params.mjcf_path is None else Path(params.mjcf_path).read_bytes()
+    return copy.copy(_compiled_model(params, mjcf))
+
+
+@functools.lru_cache(maxsize=8)
+def _compiled_model(params: VehicleParams, mjcf: bytes | None) -> mujoco.MjModel:
+    """The compiled model of ``params`` (whose MJCF file holds ``mjcf``), never stepped itself."""
+    return vehicle_model(params)
+
+
 class VehiclePhysics:
     """The car on a road: owns the MuJoCo model and data and steps them with tires, brakes and steering.
 
@@ -607,7 +623,7 @@ class VehiclePhysics:
         self.params = params
         self.road = road
         self.dt = float(dt)
-        self.model = vehicle_model(params)
+        self.model = _model_of(params)
         self.data = mujoco.MjData(self.model)
         m = self.model
         m.opt.timestep = self.dt
