@@ -42,6 +42,7 @@ from vehicle.model.brakes import brake_torques
 from vehicle.model.driveline import hold_kernel
 from vehicle.model.physics import _CORNER_SIZE, _OK, _POS, _SPEED, _YAW, CarArrays, step_car
 from wheelbrake.actuator.plant.dynamics import OK
+from wheelbrake.foundation.borrowed import borrowed
 
 #: Why :func:`held_steps` returned, besides "the next step needs Python": the bank's plant or the
 #: car went unphysical (the caller raises their error), or the signal buffer is full.
@@ -124,6 +125,8 @@ def held_steps(k, n_steps, bank_steps, sample_every, sample_allowed, driving, pl
     failing kernel's status, its corner (bank), at rest, the sensors' noise needs a refill); the
     steps done include a failing one.
     """
+    # borrowed for the call: the arrays' references go uncounted (~460 atomic counts a step saved)
+    stretch, bank, car = borrowed(stretch), borrowed(bank), borrowed(car)
     s = StretchArrays(*stretch)
     events, limits, loop_values, setpoint = s.events, s.limits, s.loop_values, s.setpoint
     driver_every, ecu_every, record_every, check_every, hold = events[0], events[1], events[2], events[3], events[4]
@@ -137,15 +140,21 @@ def held_steps(k, n_steps, bank_steps, sample_every, sample_allowed, driving, pl
     first = k
     steer = loop_values[_STEER]
     refill = False
+    # built once a stretch: a tuple built in the loop takes a reference to each of its arrays each step
+    if path is not None:
+        follower = StretchPath(*borrowed(path))
+        follower_path = PathArrays(*follower.path)
+    if ecu is not None:
+        e = StretchEcu(*borrowed(ecu))
+        tick_arrays = (e.sensors, e.ecu, vehicle_state, pressure, fault, setpoint, e.draws_per_sample)
     while True:
         if k % driver_every == 0:
             tick = k // driver_every
             if path is None:
                 steer = loop_values[_STEER] = s.steer_table[tick]
             elif k != first:  # the first step's tick was Python's
-                follower = StretchPath(*path)
                 steer = loop_values[_STEER] = steer_angle(
-                    PathArrays(*follower.path), vehicle_state[vehicle_block + _POS],
+                    follower_path, vehicle_state[vehicle_block + _POS],
                     vehicle_state[vehicle_block + _POS + 1], vehicle_state[vehicle_block + _YAW],
                     vehicle_state[speed_index], follower.wheelbase, follower.steering_ratio)
             loop_values[_PEDAL] = s.pedal_table[tick]
@@ -153,10 +162,8 @@ def held_steps(k, n_steps, bank_steps, sample_every, sample_allowed, driving, pl
                 hold_kernel(target_speed + target_rate * (k * dt), vehicle_state[speed_index], driver_dt,
                             hold_settings, hold_integral, hold_torque)
         if ecu is not None and k % ecu_every == 0:
-            e = StretchEcu(*ecu)
             t = k * dt
-            refill = ecu_tick(t, steer, loop_values[_PEDAL],
-                              (e.sensors, e.ecu, vehicle_state, pressure, fault, setpoint, e.draws_per_sample))
+            refill = ecu_tick(t, steer, loop_values[_PEDAL], tick_arrays)
             after_ecu_tick(bank, loop_values[_PEDAL], setpoint)
             loop_values[_ECU_TIME] = t
             if not _gather(e.record_table, j_ecu):
