@@ -63,6 +63,7 @@ from vehicle.loop.signal_buffer import SignalBuffer
 from vehicle.model.brakes import brake_torques
 from vehicle.model.driveline import Driveline
 from vehicle.model.physics import STATE_SIZE, VehiclePhysics
+from vehicle.model.untimed import untimed
 from wheelbrake.actuator.baselines.ideal import IdealBank
 from wheelbrake.actuator.baselines.lag import LagBank
 from wheelbrake.actuator.baselines.valve_modulator import ValveModulatorBank
@@ -285,75 +286,76 @@ def run_loop(parts: LoopParts, *, progress: bool = False, compiled: bool = True,
     driving = False  # drive is the driveline's torque
     k = 0
     try:
-        while k < n_steps:
-            t = k * dt
-            if k % driver_every == 0:
-                if held is None:
-                    steer = loop_values[_STEER] = steer_at(t)
-                    brake_demand = loop_values[_PEDAL] = brake_at(t)
+        with untimed():  # MuJoCo's profiler off while the car steps
+            while k < n_steps:
+                t = k * dt
+                if k % driver_every == 0:
+                    if held is None:
+                        steer = loop_values[_STEER] = steer_at(t)
+                        brake_demand = loop_values[_PEDAL] = brake_at(t)
+                    else:
+                        steer = loop_values[_STEER] = steer_at(t) if path is not None else float(steer_table[k // driver_every])
+                        brake_demand = loop_values[_PEDAL] = float(pedal_table[k // driver_every])
+                    if t >= drive_until:
+                        drive = driveline.coast()
+                        driving = False
+                    elif hold:
+                        drive = driveline.hold_speed(target_speed + target_rate * t, float(speed), driver_dt)
+                        driving = True
+                    else:
+                        drive = driveline.throttle(throttle)
+                        driving = True
+                held_now = held is not None and bank.kernel_ready(dt)
+                if k % ecu_every == 0 and not (held_now and stretch_ecu is not None):  # else the stretch takes it
+                    if ecu_arguments is None:
+                        demand.steer_wheel_angle_rad = steer
+                        demand.brake_pressure_pa = brake_demand
+                        measurements = sensors.sample(physics, t, pressure_pa=bank.pressure_pa,
+                                                      actuator_fault=bank.fault, steer_wheel_angle_rad=steer)
+                        np.copyto(setpoint, supervisor.step(measurements, demand))
+                    elif ecu_tick(t, steer, brake_demand, ecu_arguments):
+                        sensors.refill()
+                    if supply_from_pedal is not None:
+                        supply_from_pedal(brake_demand, setpoint)
+                    loop_values[_ECU_TIME] = t
+                    ecu_buffers.record(j_ecu)
+                    j_ecu += 1
+                if held_now:
+                    sample_every = bank.steps_per_sample
+                    if bank_arguments is None:
+                        bank_arguments = bank.kernel_arguments()  # its kind's NamedTuple (vehicle.loop.bank_step)
+                    done, j, j_ecu, plant_time, failure, status, corner, at_rest, refill = held_steps(
+                        k, n_steps, clock.steps, sample_every, clock.steps % sample_every == 0, driving,
+                        0.0 if plant is None else plant.time_s, schedule.next_onset_s, drive, j, j_ecu, held[0],
+                        bank_arguments, held[1], path, stretch_ecu)
+                    bank.count_held_steps(done, plant_time)
+                    if refill:
+                        sensors.refill()
+                    k += done
+                    if failure:
+                        _held_failure(failure, status, corner, bank, physics, brake_torque, drive, j)
+                    steer = float(loop_values[_STEER])  # the driver's last tick's, in the stretch or before it
+                    brake_demand = float(loop_values[_PEDAL])
+                    step = k
                 else:
-                    steer = loop_values[_STEER] = steer_at(t) if path is not None else float(steer_table[k // driver_every])
-                    brake_demand = loop_values[_PEDAL] = float(pedal_table[k // driver_every])
-                if t >= drive_until:
-                    drive = driveline.coast()
-                    driving = False
-                elif hold:
-                    drive = driveline.hold_speed(target_speed + target_rate * t, float(speed), driver_dt)
-                    driving = True
-                else:
-                    drive = driveline.throttle(throttle)
-                    driving = True
-            held_now = held is not None and bank.kernel_ready(dt)
-            if k % ecu_every == 0 and not (held_now and stretch_ecu is not None):  # else the stretch takes it
-                if ecu_arguments is None:
-                    demand.steer_wheel_angle_rad = steer
-                    demand.brake_pressure_pa = brake_demand
-                    measurements = sensors.sample(physics, t, pressure_pa=bank.pressure_pa,
-                                                  actuator_fault=bank.fault, steer_wheel_angle_rad=steer)
-                    np.copyto(setpoint, supervisor.step(measurements, demand))
-                elif ecu_tick(t, steer, brake_demand, ecu_arguments):
-                    sensors.refill()
-                if supply_from_pedal is not None:
-                    supply_from_pedal(brake_demand, setpoint)
-                loop_values[_ECU_TIME] = t
-                ecu_buffers.record(j_ecu)
-                j_ecu += 1
-            if held_now:
-                sample_every = bank.steps_per_sample
-                if bank_arguments is None:
-                    bank_arguments = bank.kernel_arguments()  # its kind's NamedTuple (vehicle.loop.bank_step)
-                done, j, j_ecu, plant_time, failure, status, corner, at_rest, refill = held_steps(
-                    k, n_steps, clock.steps, sample_every, clock.steps % sample_every == 0, driving,
-                    0.0 if plant is None else plant.time_s, schedule.next_onset_s, drive, j, j_ecu, held[0],
-                    bank_arguments, held[1], path, stretch_ecu)
-                bank.count_held_steps(done, plant_time)
-                if refill:
-                    sensors.refill()
-                k += done
-                if failure:
-                    _held_failure(failure, status, corner, bank, physics, brake_torque, drive, j)
-                steer = float(loop_values[_STEER])  # the driver's last tick's, in the stretch or before it
-                brake_demand = float(loop_values[_PEDAL])
-                step = k
-            else:
-                step = k + 1
-                brake_torques(bank_step(setpoint, dt), brake_gain, brake_torque)
-                physics_step(brake_torque_nm=brake_torque, drive_torque_nm=drive, steer_wheel_angle_rad=steer)
-                loop_values[_TIME] = step * dt
-                at_rest = t >= rest_from and speed < rest_speed
-                if step % record_every == 0 or at_rest:
-                    record(j)
-                    j += 1
-                k = step
-            if step % _CHECK_EVERY == 0 or at_rest:
-                _check(buffers, checked, j, max_pressure)
-                checked = j
-                if follow is not None:
-                    follow(series_of, j, j_ecu)
-                if bar is not None:
-                    bar.update(_CHECK_EVERY)
-            if at_rest:
-                break
+                    step = k + 1
+                    brake_torques(bank_step(setpoint, dt), brake_gain, brake_torque)
+                    physics_step(brake_torque_nm=brake_torque, drive_torque_nm=drive, steer_wheel_angle_rad=steer)
+                    loop_values[_TIME] = step * dt
+                    at_rest = t >= rest_from and speed < rest_speed
+                    if step % record_every == 0 or at_rest:
+                        record(j)
+                        j += 1
+                    k = step
+                if step % _CHECK_EVERY == 0 or at_rest:
+                    _check(buffers, checked, j, max_pressure)
+                    checked = j
+                    if follow is not None:
+                        follow(series_of, j, j_ecu)
+                    if bar is not None:
+                        bar.update(_CHECK_EVERY)
+                if at_rest:
+                    break
     finally:
         if bar is not None:
             bar.close()
