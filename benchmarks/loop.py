@@ -9,8 +9,10 @@ the scenario's MuJoCo model in the same process from the same initial state: ``b
 mj_step, no tire forces (the car falls freely, which costs MuJoCo the same); ``bare_braked``:
 mj_step with the brakes' dry friction (dof_frictionloss) active on the four spin joints and the tire
 forces of the initial state held (the car stays up), which adds MuJoCo's constraint solve: MuJoCo's
-own share of the loop. Each wall time is the best of ``--repeat`` rounds, the loops interleaved in
-every round so that a change in machine load hits all alike.
+own share of the loop; ``bare_untimed``: ``bare`` with MuJoCo's profiler off, as the loop steps
+(vehicle.model.untimed), ``ratio_to_untimed_mj_step`` the loop against it. Each wall time is the
+best of ``--repeat`` rounds, the loops interleaved in every round so that a change in machine load
+hits all alike.
 ``parts_us_per_step[kind]`` splits one run by component (each part's function wrapped with a timer,
 ~0.2 us a call charged to the part): ``setup`` (vehicle.evaluation.simulation.build_parts),
 ``scoring`` (metrics, verdicts, events), and the loop's parts: the steps run in Python (the car's
@@ -63,6 +65,7 @@ from vehicle.loop.compiled_sensors import sample_sensors
 from vehicle.loop.ecu_tick import TickArrays, ecu_tick
 from vehicle.loop.sensors import Sensors
 from vehicle.model.physics import VehiclePhysics
+from vehicle.model.untimed import untimed
 from vehicle.model.vehicle_params import load_vehicle
 from vehicle.recording.alongside import run_recorded
 from vehicle.recording.rrd import write_recording
@@ -99,7 +102,11 @@ def bare_loops(scenario, steps: int) -> dict[str, object]:
         for _ in range(steps):
             mujoco.mj_step(model, data)
 
-    return {"bare": bare, "bare_braked": bare_braked}
+    def bare_untimed() -> None:
+        with untimed():
+            bare()
+
+    return {"bare": bare, "bare_braked": bare_braked, "bare_untimed": bare_untimed}
 
 
 def in_loop_us_per_step(scenario, steps: int, *, compiled_ecu: bool = True
@@ -303,6 +310,8 @@ def main(argv: list[str] | None = None) -> int:
         "ratio_reference_ecu": wall["loop_reference_ecu"] / wall["bare"],
         "ratio_path_follower": wall["path_follower"] / wall["bare"],
         "ratio_to_mj_step_with_brake_frictionloss": wall["eccentric"] / wall["bare_braked"],
+        "bare_untimed_per_step_us": 1e6 * wall["bare_untimed"] / steps,
+        "ratio_to_untimed_mj_step": wall["eccentric"] / wall["bare_untimed"],
         "parts_us_per_step": {kind: part[0] for kind, part in parts.items()},
         "parts_calls": {kind: part[1] for kind, part in parts.items()},
         "parts_us_per_step_reference_ecu": reference[0],
