@@ -32,11 +32,12 @@ def _times_by_entity(path):
 
 
 def _scalars(path, entity):
+    """The values (n, k) of an entity's ``k`` instances, rows in the order they were sent."""
     values = []
     for chunk in RrdReader(path).stream().to_chunks():
         batch = chunk.to_record_batch()
         if chunk.entity_path == entity and "Scalars:scalars" in batch.schema.names:  # not the line style
-            values.append(np.concatenate([np.asarray(v, dtype=float) for v in batch.column("Scalars:scalars").to_pylist()]))
+            values.append(np.array([np.asarray(v, dtype=float) for v in batch.column("Scalars:scalars").to_pylist()]))
     return np.concatenate(values)
 
 
@@ -65,6 +66,7 @@ def test_run_json_and_recording_hold_every_wheel_over_the_whole_run(tmp_path, ca
     times = _times_by_entity(rrd)
     entities = [f"/plots/slip_pct/{c}/actual" for c in CORNERS] + [f"/plots/pressure_bar/{c}/actual" for c in CORNERS]
     entities += [f"/plots/pressure_bar/{c}/setpoint" for c in CORNERS] + ["/plots/yaw_rate_deg_s/actual",
+                                                                           "/plots/slip_angle_deg",
                                                                            "/world/vehicle"]
     entities += [f"/world/vehicle/wheel/{c}" for c in CORNERS]
     for entity in entities:
@@ -72,7 +74,7 @@ def test_run_json_and_recording_hold_every_wheel_over_the_whole_run(tmp_path, ca
         assert t.size == n and t[0] == 0.0 and t[-1] == pytest.approx(1.5), entity
     # braking from 0.5 s: pressure rises to the full front demand, slips go negative
     front = _scalars(rrd, "/plots/pressure_bar/FL/actual")
-    assert front[0] == 0.0 and front.max() > 50.0  # bar
+    assert front.shape == (n, 1) and front[0, 0] == 0.0 and front.max() > 50.0  # bar
     assert _scalars(rrd, "/plots/slip_pct/FR/actual").min() < -2.0  # %
     assert not list(tmp_path.glob(".*.tmp"))  # atomic write left no temporary file
     # the body moves forward and the wheels spin (their quaternion relative to the body changes)
@@ -185,9 +187,10 @@ def test_electric_actuators_record_their_motor_current(tmp_path, capsys):
             "--rrd", str(rrd),
             "--quiet"]
     assert main(args) == 0
-    currents = {c: _scalars(rrd, f"/plots/current_a/{c}") for c in CORNERS}
-    for c, current in currents.items():
-        assert current.size == 1001 and np.abs(current).max() > 1.0, c  # the motors work to build pressure
+    currents = _scalars(rrd, "/plots/current_a")
+    assert currents.shape == (1001, 4)  # an instance per corner
+    for c, current in zip(CORNERS, currents.T):
+        assert np.abs(current).max() > 1.0, c  # the motors work to build pressure
 
 
 def test_recording_holds_the_ecus_signals_at_its_rate(tmp_path):
@@ -199,12 +202,13 @@ def test_recording_holds_the_ecus_signals_at_its_rate(tmp_path):
     n_ecu = round(1.5 / 5e-3)
     entities = ["/ecu/reference_speed_mps", "/ecu/yaw_rate_reference_rad_s", "/ecu/esc_active",
                 "/ecu/yaw_moment_demand_nm"]
-    entities += [f"/ecu/{name}/{c}" for name in ("slip", "abs_target_slip", "abs_active", "friction")
-                 for c in CORNERS]
-    entities += [f"/plots/slip_pct/{c}/abs_target" for c in CORNERS]
+    entities += [f"/ecu/{name}" for name in ("slip", "abs_target_slip", "abs_active", "friction")]
+    entities += [f"/plots/slip_pct/{c}/abs_target" for c in CORNERS] + ["/plots/speed_kmh/wheel"]
     for entity in entities:
         t = times[entity]
         assert t.size >= n_ecu and t[0] == 0.0 and t[-1] == pytest.approx(1.5, abs=5e-3), entity
-    assert _scalars(rrd, "/ecu/abs_active/FL").max() == 1.0
-    assert _scalars(rrd, "/ecu/abs_target_slip/FL").min() < -0.03
-    assert _scalars(rrd, "/ecu/reference_speed_mps")[0] == pytest.approx(100 / 3.6, rel=0.02)
+    for name in ("slip", "abs_target_slip", "abs_active", "friction"):  # per wheel: an instance per corner
+        assert _scalars(rrd, f"/ecu/{name}").shape == (times[f"/ecu/{name}"].size, 4), name
+    assert _scalars(rrd, "/ecu/abs_active")[:, 0].max() == 1.0  # FL
+    assert _scalars(rrd, "/ecu/abs_target_slip")[:, 0].min() < -0.03
+    assert _scalars(rrd, "/ecu/reference_speed_mps")[0, 0] == pytest.approx(100 / 3.6, rel=0.02)

@@ -1,10 +1,12 @@
 """Scalar columns for ``send_columns``, built with little work per call.
 
-``rr.Scalars.columns`` partitions every column afresh (an array of ones and its running sum) and
-converts it through rerun's batch classes; a recording sends some hundred such columns a window, of
-one or two lengths. Here a column of ``n`` rows, one scalar (float64) each, is its values as an
-arrow array and the offsets 0..n (int32), made once per length: the same arrow array as
-``rr.Scalars.columns(scalars=values).as_arrow_array()``.
+``rr.Scalars.columns`` partitions every column afresh (an array of
+ones and its running sum) and converts it through rerun's batch classes; a recording sends some
+dozens of such columns a window, of one or two lengths and a few widths. Here a column of ``n`` rows
+of ``k`` scalars (float64) each (an entity with ``k`` instances, one line each) is its values, row
+after row, as an arrow array and the offsets 0, k, 2k, .., nk (int32), made once per length and
+width: the same arrow array as
+``rr.Scalars.columns(scalars=values).partition(lengths=[k] * n).as_arrow_array()``.
 """
 
 from __future__ import annotations
@@ -17,11 +19,14 @@ import rerun as rr
 
 
 class ScalarColumn:
-    """One ``Scalars:scalars`` column, ready for ``RecordingStream.send_columns``."""
+    """One ``Scalars:scalars`` column, ready for ``RecordingStream.send_columns``: ``values`` (n,)
+    one scalar a row, or (n, k) ``k`` a row."""
 
     def __init__(self, values: np.ndarray) -> None:
         values = np.ascontiguousarray(values, dtype=np.float64)
-        self._array = pa.ListArray.from_arrays(_unit_offsets(values.shape[0]), pa.array(values, type=pa.float64()))
+        width = 1 if values.ndim == 1 else int(np.prod(values.shape[1:], dtype=int))
+        self._array = pa.ListArray.from_arrays(_offsets(values.shape[0], width),
+                                               pa.array(values.reshape(-1), type=pa.float64()))
 
     def component_descriptor(self) -> rr.ComponentDescriptor:
         return _scalars_descriptor()
@@ -35,7 +40,7 @@ def _scalars_descriptor() -> rr.ComponentDescriptor:
     return next(iter(rr.Scalars.columns(scalars=[0.0]))).component_descriptor()
 
 
-@functools.lru_cache(maxsize=8)
-def _unit_offsets(rows: int) -> pa.Array:
-    """Offsets 0, 1, .., ``rows`` (int32): one value per row."""
-    return pa.array(np.arange(rows + 1, dtype=np.int32))
+@functools.lru_cache(maxsize=16)
+def _offsets(rows: int, width: int) -> pa.Array:
+    """Offsets 0, ``width``, .., ``rows * width`` (int32): ``width`` values per row."""
+    return pa.array(np.arange(0, rows * width + 1, width, dtype=np.int32))

@@ -64,7 +64,7 @@ def write_comparison(results: Mapping[str, Result], path: str | Path) -> Path:
             send_run(_Prefixed(rec, variant), result)
             rgb = VARIANT_RGB[i % len(VARIANT_RGB)]
             for _, entity in _OVERLAID:
-                rec.log(f"{variant}/{entity}", series_style(variant, rgb), static=True)
+                rec.log(f"{variant}/{entity}", series_style((variant,), (rgb,)), static=True)
         rec.flush()
         rec.disconnect()
     return path

@@ -6,6 +6,10 @@ title names the unit too. Pressures in bar, angles in deg, yaw rate in deg/s, sp
 %. A line exists only where the run has its series, and a view only where it has a line: no
 motor-current view without ``current_a``, no ABS-target line without ``ecu_abs_target_slip``.
 
+Lines of one view on one time base that plot one quantity share an entity, one instance a line
+(``plots/current_a``: FL FR RL RR), and their legend names and colours go as one static style: a
+recording costs per entity more than per value. A view that shows one corner has an entity per line.
+
 Per-wheel lines keep one colour per corner in every view; a line's set value (setpoint, reference,
 target) is drawn grey beside it.
 """
@@ -19,7 +23,7 @@ from collections.abc import Mapping
 import numpy as np
 import rerun as rr
 
-from vehicle.model.energy_account import ACCOUNT_NAMES, AERO, BRAKE, DAMPING, DRIVE, KINETIC, ROLLING, SLIP
+from vehicle.model.energy_account import AERO, BRAKE, DAMPING, DRIVE, KINETIC, ROLLING, SLIP
 from vehicle.recording.columns import ScalarColumn
 from wheelbrake.foundation.corners import CORNERS
 from wheelbrake.foundation.parameters import UNIT_SUFFIXES
@@ -43,7 +47,8 @@ class Line:
     """One plotted line: ``series[key]`` (its column ``wheel`` for a per-wheel series) times
     ``scale`` (display unit per SI unit), logged at ``entity`` with legend ``name`` (``wheel``: the
     column of a series with several, a corner's or another's). A key starting
-    ``ecu_`` is on the ECU's time base ``ecu_time_s``."""
+    ``ecu_`` is on the ECU's time base ``ecu_time_s``. Lines with one entity are its instances,
+    in the order of the catalogue; they share a time base."""
 
     entity: str
     key: str
@@ -79,8 +84,8 @@ def _per_corner(title: str, origin: str, actual: str, set_value: tuple[str, str,
 
 
 def _wheels(title: str, origin: str, key: str, scale: float) -> Plot:
-    """One view of a per-wheel series, a line per corner."""
-    return Plot(title, origin, tuple(_wheel_line(f"{origin}/{c}", key, scale, i, c) for i, c in enumerate(CORNERS)))
+    """One view of a per-wheel series, a line per corner: one entity (``origin``), four instances."""
+    return Plot(title, origin, tuple(_wheel_line(origin, key, scale, i, c) for i, c in enumerate(CORNERS)))
 
 
 @functools.cache
@@ -90,7 +95,7 @@ def _catalogue() -> dict[str, list[list[Plot]]]:
     speed = Plot("wheel and vehicle speed (km/h)", "plots/speed_kmh", (
         Line("plots/speed_kmh/vehicle", "speed_mps", KMH_PER_MPS, "vehicle", VEHICLE_RGB),
         Line("plots/speed_kmh/reference", "ecu_reference_speed_mps", KMH_PER_MPS, "ECU reference", SET_VALUE_RGB),
-        *(_wheel_line(f"plots/speed_kmh/wheel/{c}", "ecu_wheel_speed_mps", KMH_PER_MPS, i, f"{c} wheel")
+        *(_wheel_line("plots/speed_kmh/wheel", "ecu_wheel_speed_mps", KMH_PER_MPS, i, f"{c} wheel")
           for i, c in enumerate(CORNERS))))
     brakes = [
         *_per_corner("caliper pressure (bar)", "plots/pressure_bar", "pressure_pa",
@@ -112,8 +117,8 @@ def _catalogue() -> dict[str, list[list[Plot]]]:
             Line("plots/sideslip_deg/estimate", "ecu_sideslip_rad", DEG_PER_RAD, "ECU estimate", SET_VALUE_RGB))),
          _wheels("tire slip angle (deg)", "plots/slip_angle_deg", "slip_angle_rad", DEG_PER_RAD)],
         [Plot("acceleration (m/s²)", "plots/accel_mps2", (
-            Line("plots/accel_mps2/longitudinal", "accel_long_mps2", 1.0, "longitudinal", VEHICLE_RGB),
-            Line("plots/accel_mps2/lateral", "accel_lat_mps2", 1.0, "lateral", SECOND_RGB)))],
+            Line("plots/accel_mps2", "accel_long_mps2", 1.0, "longitudinal", VEHICLE_RGB),
+            Line("plots/accel_mps2", "accel_lat_mps2", 1.0, "lateral", SECOND_RGB)))],
     ]
     account = [
         (KINETIC, "kinetic", VEHICLE_RGB), (BRAKE, "brakes", CORNER_RGB[3]), (SLIP, "tire slip", CORNER_RGB[1]),
@@ -121,7 +126,7 @@ def _catalogue() -> dict[str, list[list[Plot]]]:
         (DAMPING, "dampers", SECOND_RGB), (DRIVE, "drive (in)", SET_VALUE_RGB),
     ]
     energy = [[Plot("energy: kinetic, and the work done since the start (kJ)", "plots/energy_kj", tuple(
-        Line(f"plots/energy_kj/{ACCOUNT_NAMES[k]}", "energy_account_j", 1e-3, name, rgb, k) for k, name, rgb in account))]]
+        Line("plots/energy_kj", "energy_account_j", 1e-3, name, rgb, k) for k, name, rgb in account))]]
     return {"brakes": brakes, "vehicle": vehicle, "energy": energy}
 
 
@@ -148,31 +153,54 @@ def line_values(series: Mapping[str, np.ndarray], line: Line) -> np.ndarray:
     return values * line.scale
 
 
+def entity_values(series: Mapping[str, np.ndarray], lines: tuple[Line, ...]) -> np.ndarray:
+    """The values (n, k) of an entity's ``k`` lines (its instances, in order) in their display unit."""
+    first = lines[0]
+    if any(line.key != first.key or line.scale != first.scale for line in lines):
+        return np.column_stack([line_values(series, line) for line in lines])
+    values = np.asarray(series[first.key], dtype=float)
+    values = values.reshape(values.shape[0], -1)
+    columns = [0 if line.wheel is None else line.wheel for line in lines]
+    if columns != list(range(values.shape[1])):
+        values = values[:, columns]
+    return values * first.scale
+
+
 @functools.cache
-def series_style(name: str, rgb: tuple[int, int, int]) -> rr.SeriesLines:
-    """How a line looks in a view (display only): its legend name and colour (built once per pair:
-    logging it is cheap, building it is not)."""
-    return rr.SeriesLines(names=[name], colors=[rgb], widths=[_LINE_WIDTH])
+def series_style(names: tuple[str, ...], rgbs: tuple[tuple[int, int, int], ...]) -> rr.SeriesLines:
+    """How an entity's lines look in a view (display only): each instance's legend name and colour
+    (built once per entity's lines: logging it is cheap, building it is not)."""
+    return rr.SeriesLines(names=list(names), colors=list(rgbs), widths=[_LINE_WIDTH] * len(names))
 
 
 def send_plots(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], time: rr.TimeColumn,
                ecu_time: rr.TimeColumn) -> None:
     """Log every line of :func:`plot_tabs` over the rows of ``series`` (a run's, or a window of its
-    rows; one ``send_columns`` a line)."""
-    for line in _lines(series):
-        on_ecu = line.key.startswith("ecu_")
+    rows; one ``send_columns`` an entity, its lines as instances)."""
+    for entity, lines in plotted_entities(series).items():
+        on_ecu = lines[0].key.startswith("ecu_")
         if not len(series["ecu_time_s" if on_ecu else "time_s"]):
             continue
-        index = ecu_time if on_ecu else time
-        rec.send_columns(line.entity, indexes=[index], columns=[ScalarColumn(line_values(series, line))])
+        rec.send_columns(entity, indexes=[ecu_time if on_ecu else time],
+                         columns=[ScalarColumn(entity_values(series, lines))])
 
 
 def send_plot_styles(rec: rr.RecordingStream, series: Mapping[str, np.ndarray]) -> None:
-    """Log each line's style (static, once a run)."""
-    for line in _lines(series):
-        rec.log(line.entity, series_style(line.name, line.rgb), static=True)
+    """Log each entity's style, its lines' names and colours (static, once a run)."""
+    for entity, lines in plotted_entities(series).items():
+        rec.log(entity, series_style(tuple(ln.name for ln in lines), tuple(ln.rgb for ln in lines)), static=True)
 
 
-def _lines(series: Mapping[str, np.ndarray]) -> list[Line]:
-    return [line for rows in plot_tabs(series).values() for plot in (p for row in rows for p in row)
-            for line in plot.lines]
+def plotted_entities(series: Mapping[str, np.ndarray]) -> dict[str, tuple[Line, ...]]:
+    """Entity -> its lines (its instances, in order) of every line of :func:`plot_tabs` (built once
+    per set of keys; not to be changed)."""
+    return _grouped(frozenset(series))
+
+
+@functools.lru_cache(maxsize=8)
+def _grouped(keys: frozenset[str]) -> dict[str, tuple[Line, ...]]:
+    entities: dict[str, list[Line]] = {}
+    for rows in plot_tabs(dict.fromkeys(keys)).values():
+        for line in (ln for row in rows for plot in row for ln in plot.lines):
+            entities.setdefault(line.entity, []).append(line)
+    return {entity: tuple(lines) for entity, lines in entities.items()}

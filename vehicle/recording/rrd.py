@@ -6,15 +6,17 @@ Every time series goes out in one ``send_columns`` call per entity on the ``sim_
     world/...                        the 3D scene (vehicle.recording.scene), SI
     plots/<quantity>_<unit>/...      what the views plot, in engineering units (vehicle.recording.plots):
                                      plots/pressure_bar/{FL..RR}/{actual,setpoint}, plots/slip_pct/{FL..RR}/
-                                     {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel/{FL..RR}},
-                                     plots/current_a/{FL..RR}, plots/steer_wheel_deg, plots/yaw_rate_deg_s/
+                                     {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel},
+                                     plots/current_a, plots/steer_wheel_deg, plots/yaw_rate_deg_s/
                                      {actual,reference}, plots/sideslip_deg/{actual,estimate},
-                                     plots/slip_angle_deg/{FL..RR}, plots/accel_mps2/{longitudinal,lateral},
-                                     plots/energy_kj/{kinetic,brake,tire_slip,rolling_resistance,aero,
-                                     damping,drive} (the energy account, vehicle.model.energy_account)
-    ecu/<signal>[/{FL..RR}]          every signal of the ECU (stability.Supervisor.signals()) at its
+                                     plots/slip_angle_deg, plots/accel_mps2, plots/energy_kj; an entity
+                                     holds one line per instance: wheel, current_a, slip_angle_deg FL FR
+                                     RL RR; accel_mps2 longitudinal, lateral; energy_kj kinetic, brakes,
+                                     tire slip, rolling resistance, aerodynamic drag, dampers, drive (in)
+                                     (the energy account, vehicle.model.energy_account)
+    ecu/<signal>                     every signal of the ECU (stability.Supervisor.signals()) at its
                                      rate, SI as its name says: estimates, targets, active flags (0/1),
-                                     arbitration
+                                     arbitration; one instance per element (per-wheel: FL FR RL RR)
     events                           text: brake onset, ABS/ESC activity, verdicts
 
 The file carries the default blueprint of vehicle.recording.blueprint and is written atomically.
@@ -111,35 +113,23 @@ def windows(s: Mapping[str, np.ndarray], rows: int) -> Iterator[dict[str, np.nda
         yield {key: values[lengths[key] * i // count:lengths[key] * (i + 1) // count] for key, values in s.items()}
 
 
-def _ecu_entities(s: Mapping[str, np.ndarray]) -> Iterator[tuple[str, str, int, int | None]]:
-    """(series key, entity, its column, the corner or None) of every ECU signal (:func:`_send_ecu`)."""
+def _ecu_entities(s: Mapping[str, np.ndarray]) -> Iterator[tuple[str, str, int]]:
+    """(series key, entity, its instances) of every ECU signal (:func:`_send_ecu`)."""
     for key, values in s.items():
-        if not key.startswith("ecu_") or key == "ecu_time_s":
-            continue
-        entity = "ecu/" + key[len("ecu_"):]
-        width = int(np.prod(values.shape[1:], dtype=int))
-        if width == 1:
-            yield key, entity, 0, None
-            continue
-        per_wheel = width == len(CORNERS)
-        for j in range(width):
-            yield key, f"{entity}/{CORNERS[j] if per_wheel else j}", j, j if per_wheel else None
+        if key.startswith("ecu_") and key != "ecu_time_s":
+            yield key, "ecu/" + key[len("ecu_"):], int(np.prod(values.shape[1:], dtype=int))
 
 
 def _send_ecu(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], ecu_time: rr.TimeColumn) -> None:
-    """Every ECU signal (series ``ecu_<name>``, on the ECU's time base) as ``ecu/<name>``, per-wheel
-    signals as ``ecu/<name>/{FL..RR}``, other vectors as ``ecu/<name>/<index>``; flags as 0/1."""
+    """Every ECU signal (series ``ecu_<name>``, on the ECU's time base) as ``ecu/<name>``, one
+    instance per element (per-wheel signals FL FR RL RR); flags as 0/1."""
     rows = len(s["ecu_time_s"])
-    for key, entity, column, _ in _ecu_entities(s):
-        _scalar(rec, entity, ecu_time, np.asarray(s[key], dtype=float).reshape(rows, -1)[:, column])
+    for key, entity, _ in _ecu_entities(s):
+        rec.send_columns(entity, indexes=[ecu_time], columns=[ScalarColumn(np.reshape(s[key], (rows, -1)))])
 
 
 def _send_ecu_styles(rec: rr.RecordingStream, s: Mapping[str, np.ndarray]) -> None:
-    """The per-wheel ECU signals in the corners' colours (static, once a run)."""
-    for _, entity, _, corner in _ecu_entities(s):
-        if corner is not None:
-            rec.log(entity, series_style(CORNERS[corner], CORNER_RGB[corner]), static=True)
-
-
-def _scalar(rec: rr.RecordingStream, entity: str, time: rr.TimeColumn, values: np.ndarray) -> None:
-    rec.send_columns(entity, indexes=[time], columns=[ScalarColumn(values)])
+    """The per-wheel ECU signals' instances named FL FR RL RR, in the corners' colours (static, once a run)."""
+    for _, entity, width in _ecu_entities(s):
+        if width == len(CORNERS):
+            rec.log(entity, series_style(CORNERS, CORNER_RGB), static=True)

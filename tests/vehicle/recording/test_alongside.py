@@ -59,7 +59,10 @@ def test_the_recording_alongside_holds_every_entity_as_the_one_written_after(rec
     _, after = recorded["eccentric"]
     _, along = alongside_run
     expected = _same_content(after, along)
-    assert len({entity for entity, _ in expected}) > 100  # the scene, the plots, the ECU's signals, the events
+    s = recorded["eccentric"][0].series
+    entities = {entity for entity, _ in expected}
+    assert {"/world/vehicle", "/world/tire_forces", "/plots/speed_kmh/wheel", "/plots/energy_kj", "/events"} <= entities
+    assert {f"/ecu/{key[len('ecu_'):]}" for key in s if key.startswith("ecu_") and key != "ecu_time_s"} <= entities
     steer = expected[("/plots/steer_wheel_deg", "Scalars:scalars")]
     assert len(steer) == round(recorded["eccentric"][0].scenario.duration / 1e-3) + 1  # every row once, in both
 

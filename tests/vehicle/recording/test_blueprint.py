@@ -53,6 +53,23 @@ def test_the_recordings_views_name_their_units(recorded):
     assert views["events"]["class"] == "TextLog"
 
 
+@pytest.mark.parametrize("kind", ["ideal", "eccentric"])
+def test_every_plot_view_shows_the_entities_under_its_origin(recorded, kind):
+    """A view shows its origin's subtree: each time-series view's origin is a plotted entity or has
+    some under it, and every plotted entity lies under some view's origin."""
+    path = recorded[kind][1]
+    views = _stored_views(path)
+    plotted = {chunk.entity_path.lstrip("/") for chunk in RrdReader(path).stream().to_chunks()
+               if "Scalars:scalars" in chunk.to_record_batch().schema.names}
+    origins = [v["origin"] for v in views.values() if v["class"] == "TimeSeries"]
+    assert len(origins) > 15
+    for origin in origins:
+        assert any(e == origin or e.startswith(origin + "/") for e in plotted), origin
+    for entity in (e for e in plotted if e.startswith("plots/")):
+        assert any(entity == o or entity.startswith(o + "/") for o in origins), entity
+    assert views["motor current (A)" if kind == "eccentric" else "tire slip angle (deg)"]["origin"] in plotted
+
+
 @pytest.mark.parametrize("kind, has_current", [("ideal", False), ("eccentric", True)])
 def test_a_current_view_only_with_an_electric_actuator(recorded, kind, has_current):
     assert ("motor current (A)" in _stored_views(recorded[kind][1])) is has_current

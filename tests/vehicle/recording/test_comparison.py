@@ -32,7 +32,9 @@ def test_every_variant_is_recorded_under_its_kind(comparison, tmp_path):
         assert f"/{kind}/world/vehicle" in entities and f"/{kind}/events" in entities
         pressure = _scalars(path, f"/{kind}/plots/pressure_bar/FL/actual")
         assert np.allclose(pressure, result.pressure_pa[:, 0] / 1e5)
-    assert "/eccentric/plots/current_a/FL" in entities and "/ideal/plots/current_a/FL" not in entities
+    current = _scalars(path, "/eccentric/plots/current_a").reshape(-1, 4)  # an instance per corner
+    assert np.allclose(current, comparison.results["eccentric"].series["current_a"])
+    assert "/ideal/plots/current_a" not in entities
 
 
 def test_the_blueprint_overlays_the_kinds_and_puts_the_scenes_side_by_side(comparison):

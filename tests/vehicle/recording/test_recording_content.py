@@ -1,5 +1,6 @@
 """The recording read back: the plots hold the run's SI series in engineering units over the whole
-run, lines only where the run has their series, the ECU's signals SI, the chase camera."""
+run, every line (an instance of its entity, named in its style), lines only where the run has their
+series, every ECU signal SI, an instance per element, the chase camera."""
 
 import math
 
@@ -8,6 +9,7 @@ import pytest
 from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
+from vehicle.recording.plots import CORNER_RGB, plot_tabs
 from wheelbrake.foundation.corners import CORNERS
 
 
@@ -35,11 +37,52 @@ def read_back(recorded):
     return {kind: (result.series, _rows(path, "Scalars:scalars")) for kind, (result, path) in recorded.items()}
 
 
-def _plotted(entities, entity, time_s):
-    """The values (n,) of a plotted entity, checked to lie on ``time_s``."""
+def _plotted(entities, entity, time_s, instances=1):
+    """The values (n,) of a plotted entity of one instance, (n, ``instances``) of one with several,
+    checked to lie on ``time_s``."""
     times, values = entities[entity]
     np.testing.assert_allclose(times, time_s, atol=1e-9, err_msg=entity)
-    return values[:, 0]
+    assert values.shape == (len(time_s), instances), entity
+    return values[:, 0] if instances == 1 else values
+
+
+def _styles(path):
+    """entity path -> (legend names, colours as RGBA uint32) of its static SeriesLines."""
+    styles = {}
+    for chunk in RrdReader(path).stream().to_chunks():
+        batch = chunk.to_record_batch()
+        if "SeriesLines:names" in batch.schema.names:
+            styles[chunk.entity_path] = (batch.column("SeriesLines:names").to_pylist()[-1],
+                                         batch.column("SeriesLines:colors").to_pylist()[-1])
+    return styles
+
+
+def _rgba(rgb):
+    return (rgb[0] << 24) | (rgb[1] << 16) | (rgb[2] << 8) | 0xFF
+
+
+@pytest.mark.parametrize("kind", ["ideal", "eccentric"])
+def test_every_line_is_an_instance_of_its_entity_named_and_coloured(recorded, read_back, kind):
+    """Each line of every view: its series times its scale, over its time base, as the instance of
+    its entity at its place among the entity's lines, with its legend name and colour."""
+    _, path = recorded[kind]
+    s, entities = read_back[kind]
+    styles = _styles(path)
+    by_entity = {}
+    for rows in plot_tabs(s).values():
+        for line in (ln for row in rows for plot in row for ln in plot.lines):
+            by_entity.setdefault(f"/{line.entity}", []).append(line)
+    assert len(by_entity) < sum(len(lines) for lines in by_entity.values())  # lines share entities
+    for entity, lines in by_entity.items():
+        times, values = entities[entity]
+        assert values.shape == (len(times), len(lines)), entity
+        for j, line in enumerate(lines):
+            series = s[line.key].reshape(len(s[line.key]), -1)[:, line.wheel or 0]
+            base = s["ecu_time_s" if line.key.startswith("ecu_") else "time_s"]
+            np.testing.assert_allclose(times, base, atol=1e-9, err_msg=entity)
+            np.testing.assert_allclose(values[:, j], series * line.scale, rtol=1e-12, err_msg=f"{entity} {line.name}")
+        assert styles[entity] == ([line.name for line in lines], [_rgba(line.rgb) for line in lines]), entity
+    assert len(by_entity["/plots/energy_kj"]) == 7 and len(by_entity["/plots/slip_angle_deg"]) == 4
 
 
 @pytest.mark.parametrize("kind", ["ideal", "eccentric"])
@@ -63,15 +106,18 @@ def test_angles_in_deg_speeds_in_kmh_slip_in_percent(read_back):
                                np.degrees(s["yaw_rate_rad_s"]), rtol=1e-12)
     np.testing.assert_allclose(_plotted(entities, "/plots/sideslip_deg/actual", t),
                                s["sideslip_rad"] * 180.0 / math.pi, rtol=1e-12)
-    np.testing.assert_allclose(_plotted(entities, "/plots/slip_angle_deg/RR", t),
-                               np.degrees(s["slip_angle_rad"][:, 3]), rtol=1e-12)
+    np.testing.assert_allclose(_plotted(entities, "/plots/slip_angle_deg", t, 4),
+                               np.degrees(s["slip_angle_rad"]), rtol=1e-12)
     vehicle = _plotted(entities, "/plots/speed_kmh/vehicle", t)
     np.testing.assert_allclose(vehicle, s["speed_mps"] * 3.6, rtol=1e-12)
     assert vehicle[0] == pytest.approx(100.0, rel=0.01)  # the scenario starts at 100 km/h
     np.testing.assert_allclose(_plotted(entities, "/plots/speed_kmh/reference", t_ecu),
                                s["ecu_reference_speed_mps"][:, 0] * 3.6, rtol=1e-12)
-    np.testing.assert_allclose(_plotted(entities, "/plots/speed_kmh/wheel/FR", t_ecu),
-                               s["ecu_wheel_speed_mps"][:, 1] * 3.6, rtol=1e-12)
+    np.testing.assert_allclose(_plotted(entities, "/plots/speed_kmh/wheel", t_ecu, 4),
+                               s["ecu_wheel_speed_mps"] * 3.6, rtol=1e-12)
+    accel = _plotted(entities, "/plots/accel_mps2", t, 2)
+    np.testing.assert_allclose(accel, np.column_stack([s["accel_long_mps2"], s["accel_lat_mps2"]]), rtol=1e-12)
+    assert accel[:, 0].min() < -5.0  # m/s²: the longitudinal line first, braking hard
     slip = _plotted(entities, "/plots/slip_pct/FL/actual", t)
     np.testing.assert_allclose(slip, s["slip_ratio"][:, 0] * 100.0, rtol=1e-12)
     assert slip.min() < -5.0  # %: ABS lets the wheel slip several percent
@@ -81,23 +127,37 @@ def test_angles_in_deg_speeds_in_kmh_slip_in_percent(read_back):
 
 def test_motor_current_only_for_an_electric_actuator(read_back):
     s, entities = read_back["eccentric"]
+    current = _plotted(entities, "/plots/current_a", s["time_s"], 4)
+    np.testing.assert_allclose(current, s["current_a"], rtol=1e-12)
     for i, c in enumerate(CORNERS):
-        current = _plotted(entities, f"/plots/current_a/{c}", s["time_s"])
-        np.testing.assert_allclose(current, s["current_a"][:, i], rtol=1e-12)
-        assert np.abs(current).max() > 1.0, c  # A; the motor works to build pressure
+        assert np.abs(current[:, i]).max() > 1.0, c  # A; the motor works to build pressure
     ideal_series, ideal_entities = read_back["ideal"]
     assert "current_a" not in ideal_series
     assert not [e for e in ideal_entities if e.startswith("/plots/current")]
 
 
-def test_ecu_signals_stay_si_at_the_ecu_rate(read_back):
+def test_ecu_signals_stay_si_at_the_ecu_rate(recorded, read_back):
+    """Every ECU signal: one entity, an instance per element, its values as the run has them (flags
+    0/1); the per-wheel ones named by corner in the corners' colours."""
+    _, path = recorded["ideal"]
     s, entities = read_back["ideal"]
-    times, values = entities["/ecu/reference_speed_mps"]
-    np.testing.assert_allclose(times, s["ecu_time_s"], atol=1e-9)
-    np.testing.assert_allclose(values[:, 0], s["ecu_reference_speed_mps"][:, 0], rtol=1e-12)  # m/s
-    assert values[0, 0] == pytest.approx(100 / 3.6, rel=0.02)
-    _, active = entities["/ecu/abs_active/FL"]
-    assert set(np.unique(active)) == {0.0, 1.0}
+    styles = _styles(path)
+    signals = [key for key in s if key.startswith("ecu_") and key != "ecu_time_s"]
+    assert len(signals) > 30
+    for key in signals:
+        entity = "/ecu/" + key[len("ecu_"):]
+        times, values = entities[entity]
+        np.testing.assert_allclose(times, s["ecu_time_s"], atol=1e-9, err_msg=entity)
+        expected = s[key].reshape(len(times), -1).astype(float)
+        assert values.shape == expected.shape, entity
+        np.testing.assert_array_equal(values, expected, err_msg=entity)
+        if expected.shape[1] == len(CORNERS):
+            assert styles[entity] == (list(CORNERS), [_rgba(rgb) for rgb in CORNER_RGB]), entity
+    assert not [e for e in entities if e.startswith("/ecu/") and e.count("/") > 2]  # no entity per element
+    _, speed = entities["/ecu/reference_speed_mps"]
+    assert speed[0, 0] == pytest.approx(100 / 3.6, rel=0.02)  # m/s
+    _, active = entities["/ecu/abs_active"]
+    assert set(np.unique(active[:, 0])) == {0.0, 1.0}
 
 
 def test_the_chase_camera_follows_the_cg_and_looks_at_it(recorded):
