@@ -66,12 +66,16 @@ def test_run_json_and_recording_hold_every_wheel_over_the_whole_run(tmp_path, ca
     times = _times_by_entity(rrd)
     entities = [f"/plots/slip_pct/{c}/actual" for c in CORNERS] + [f"/plots/pressure_bar/{c}/actual" for c in CORNERS]
     entities += [f"/plots/pressure_bar/{c}/setpoint" for c in CORNERS] + ["/plots/yaw_rate_deg_s/actual",
-                                                                           "/plots/slip_angle_deg",
-                                                                           "/world/vehicle"]
-    entities += [f"/world/vehicle/wheel/{c}" for c in CORNERS]
+                                                                           "/plots/slip_angle_deg"]
     for entity in entities:
         t = times[entity]
         assert t.size == n and t[0] == 0.0 and t[-1] == pytest.approx(1.5), entity
+    # the scene moves at 100 Hz (display only): every 10th row
+    for entity in ["/world/vehicle", "/world/tire_forces", "/world/chase_camera",
+                   *(f"/world/vehicle/wheel/{c}" for c in CORNERS)]:
+        t = times[entity]
+        assert t.size == 151 and t[0] == 0.0 and t[-1] == pytest.approx(1.5), entity
+        np.testing.assert_allclose(np.diff(t), 0.01, atol=1e-9)
     # braking from 0.5 s: pressure rises to the full front demand, slips go negative
     front = _scalars(rrd, "/plots/pressure_bar/FL/actual")
     assert front.shape == (n, 1) and front[0, 0] == 0.0 and front.max() > 50.0  # bar

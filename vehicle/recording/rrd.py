@@ -3,7 +3,8 @@
 Every time series goes out in one ``send_columns`` call per entity on the ``sim_time`` timeline
 (a duration, s), never per-step logging. Entities:
 
-    world/...                        the 3D scene (vehicle.recording.scene), SI
+    world/...                        the 3D scene (vehicle.recording.scene), SI; what moves at a
+                                     display rate (vehicle.recording.scene.MOTION_PERIOD_S)
     plots/<quantity>_<unit>/...      what the views plot, in engineering units (vehicle.recording.plots):
                                      plots/pressure_bar/{FL..RR}/{actual,setpoint}, plots/slip_pct/{FL..RR}/
                                      {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel},
@@ -33,7 +34,7 @@ import rerun as rr
 from vehicle.recording.blueprint import blueprint
 from vehicle.recording.columns import ScalarColumn
 from vehicle.recording.plots import CORNER_RGB, send_plot_styles, send_plots, series_style
-from vehicle.recording.scene import send_motion, send_scene
+from vehicle.recording.scene import motion_stride, send_motion, send_scene
 from wheelbrake.foundation.atomic import atomic_path
 from wheelbrake.foundation.corners import CORNERS
 
@@ -66,8 +67,10 @@ def send_run(rec: rr.RecordingStream, result: Result) -> None:
     s = result.series
     send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
     send_styles(rec, s)
+    first_row, stride = 0, motion_stride(s["time_s"])
     for window in windows(s, WINDOW_ROWS):
-        send_window(rec, window)
+        send_window(rec, window, first_row=first_row, stride=stride)
+        first_row += len(window["time_s"])
         rec.flush()
     send_events(rec, result.events)
     rec.flush()
@@ -80,14 +83,18 @@ def send_styles(rec: rr.RecordingStream, series: Mapping[str, np.ndarray]) -> No
     _send_ecu_styles(rec, series)
 
 
-def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray]) -> None:
+def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray], *, first_row: int = 0,
+                stride: int | None = None) -> None:
     """Every series entity over the rows of ``window`` (a run's series, or some consecutive rows
-    of it: ``ecu_*`` keys over ECU rows, the others over rows of ``time_s``; a time base without
-    rows in the window sends nothing of its entities)."""
+    of it: ``ecu_*`` keys over ECU rows, the others over rows of ``time_s``, the first of them row
+    ``first_row`` of the run; a time base without rows in the window sends nothing of its
+    entities). The scene's motion goes out at the rows whose index in the run is a multiple of
+    ``stride`` (the run's vehicle.recording.scene.motion_stride; None: the window's own, where it
+    holds two rows at least)."""
     time = rr.TimeColumn("sim_time", duration=window["time_s"])
     ecu_time = rr.TimeColumn("sim_time", duration=window["ecu_time_s"])
     if len(window["time_s"]):
-        send_motion(rec, window, time)
+        send_motion(rec, window, first_row, motion_stride(window["time_s"]) if stride is None else stride)
     send_plots(rec, window, time, ecu_time)
     if len(window["ecu_time_s"]):
         _send_ecu(rec, window, ecu_time)

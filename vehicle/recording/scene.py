@@ -10,6 +10,9 @@ forward, z up; m). Entities:
     world/target_path                the path follower's target path, static
     world/trajectory                 the CG path, static
     world/chase_camera               a camera following the CG: the 3D view's eye tracks it
+
+What moves (the body, the wheels, the tire forces, the chase camera) goes out at a display rate,
+every :data:`MOTION_PERIOD_S` of sim time, not at every recorded row.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ import numpy as np
 import rerun as rr
 from scipy.spatial.transform import Rotation
 
+from vehicle.recording.columns import VectorColumn
 from wheelbrake.foundation.corners import CORNERS
 
 #: Colour ramp of the friction map: mu = 0 (ice, pale blue) .. mu >= 1.2 (dry asphalt, dark grey).
@@ -30,6 +34,10 @@ _MU_FULL_SCALE = 1.2  # 1; dry asphalt peak friction, VEHICLE.md (colour scale o
 _ROAD_MARGIN_M = 15.0  # m; road drawn this far around the driven path (display only)
 _ROAD_LAYER_M = 0.004  # m; drawn thickness of a friction patch (display only)
 _FORCE_SCALE_M_PER_N = 1.0 / 5000.0  # m/N; tire-force arrows 1 m per 5 kN (display only)
+#: Sim time between two rows of the scene's motion (s; display only): 100 Hz, smooth on screen at
+#: any replay speed a viewer offers; the rows are those whose index is a multiple of the stride
+#: (:func:`motion_stride`), so a recording sent in windows of any rows holds the same ones.
+MOTION_PERIOD_S = 0.01
 #: The 3D view's eye tracks a pinhole camera (a tracked camera gives the eye its pose): it follows
 #: the CG at a fixed offset in the world frame, looking at it, so the car stays in frame and keeps
 #: its heading on screen. (Tracking one of the car's own entities instead, the viewer sets the
@@ -72,17 +80,19 @@ def _send_road(rec: rr.RecordingStream, patches: list[tuple[float, float, float,
         fill_mode="solid", labels=[f"mu {m:.2f}" for m in table[:, 5]]), static=True)
 
 
-def _send_tire_forces(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], time: rr.TimeColumn) -> None:
+def _send_tire_forces(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], rows: slice,
+                      time: rr.TimeColumn) -> None:
     """Tire forces as arrows from the contact points, in the world frame (wheel frame: x along
-    the wheel's heading yaw + road-wheel angle, z up), ``_FORCE_SCALE_M_PER_N`` long per newton."""
-    heading = s["yaw_rad"][:, None] + s["road_wheel_angle_rad"]
-    force = s["tire_force_n"]
+    the wheel's heading yaw + road-wheel angle, z up), ``_FORCE_SCALE_M_PER_N`` long per newton;
+    the ``rows`` of ``s``."""
+    heading = s["yaw_rad"][rows, None] + s["road_wheel_angle_rad"][rows]
+    force = s["tire_force_n"][rows]
     cos, sin = np.cos(heading), np.sin(heading)
     world = np.stack([cos * force[..., 0] - sin * force[..., 1], sin * force[..., 0] + cos * force[..., 1],
                       force[..., 2]], axis=-1) * _FORCE_SCALE_M_PER_N
-    n = world.shape[0]
-    columns = rr.Arrows3D.columns(origins=s["contact_point_m"].reshape(-1, 3), vectors=world.reshape(-1, 3))
-    rec.send_columns("world/tire_forces", indexes=[time], columns=columns.partition(lengths=np.full(n, 4)))
+    rec.send_columns("world/tire_forces", indexes=[time],
+                     columns=[VectorColumn(rr.Arrows3D, "origins", s["contact_point_m"][rows]),
+                              VectorColumn(rr.Arrows3D, "vectors", world)])
 
 
 def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geometry: Mapping[str, Any],
@@ -123,43 +133,69 @@ def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geomet
             static=True)
 
 
-def send_motion(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], time: rr.TimeColumn) -> None:
-    """Log the scene's motion over the rows of ``s`` (a run's series, or a window of its rows) as
-    columns on ``time``: the body, each wheel relative to it, the tire forces, the chase camera."""
-    body_pos = s["position_m"]
-    body_quat = _xyzw(s["body_quat"])
-    rec.send_columns("world/vehicle", indexes=[time],
-                     columns=rr.Transform3D.columns(translation=body_pos, quaternion=body_quat))
-    body_inverse = _unit(body_quat) * np.array([-1.0, -1.0, -1.0, 1.0])
+def motion_stride(time_s: np.ndarray) -> int:
+    """Rows between two rows of the scene's motion for a run whose time base starts ``time_s`` (s,
+    evenly spaced; its first two rows at least, else 1): :data:`MOTION_PERIOD_S` over the row
+    period, rounded, at least 1."""
+    if len(time_s) < 2:
+        return 1
+    return max(1, round(MOTION_PERIOD_S / float(time_s[1] - time_s[0])))
+
+
+def send_motion(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], first_row: int = 0, stride: int = 1) -> None:
+    """Log the scene's motion over the rows of ``s`` (a run's series, or a window of its rows, the
+    first of them row ``first_row`` of the run) whose index in the run is a multiple of ``stride``
+    (:func:`motion_stride`), as columns on ``sim_time``: the body, each wheel relative to it, the
+    tire forces, the chase camera. Nothing if no row is."""
+    rows = slice(-first_row % stride, None, stride)
+    times = s["time_s"][rows]
+    if not len(times):
+        return
+    time = rr.TimeColumn("sim_time", duration=times)
+    body_pos = s["position_m"][rows]
+    body_quat = _xyzw(s["body_quat"][rows])
+    _send_pose(rec, "world/vehicle", time, body_pos, body_quat)
+    body_inverse = (_unit(body_quat) * np.array([-1.0, -1.0, -1.0, 1.0]))[:, None]  # (n, 1, 4): each wheel
+    local_pos = _rotate(body_inverse, s["wheel_pos_m"][rows] - body_pos[:, None])
+    local_quat = _product(body_inverse, _unit(_xyzw(s["wheel_quat"][rows])))
     for i, c in enumerate(CORNERS):
-        local_pos = _rotate(body_inverse, s["wheel_pos_m"][:, i] - body_pos)
-        local_quat = _product(body_inverse, _unit(_xyzw(s["wheel_quat"][:, i])))
-        rec.send_columns(f"world/vehicle/wheel/{c}", indexes=[time],
-                         columns=rr.Transform3D.columns(translation=local_pos, quaternion=local_quat))
-    _send_tire_forces(rec, s, time)
-    quaternion = np.broadcast_to(_chase_camera_rotation().as_quat(), (body_pos.shape[0], 4))
-    rec.send_columns(CHASE_CAMERA_ENTITY, indexes=[time],
-                     columns=rr.Transform3D.columns(translation=body_pos + np.asarray(CHASE_OFFSET_M),
-                                                    quaternion=quaternion))
+        _send_pose(rec, f"world/vehicle/wheel/{c}", time, local_pos[:, i], local_quat[:, i])
+    _send_tire_forces(rec, s, rows, time)
+    _send_pose(rec, CHASE_CAMERA_ENTITY, time, body_pos + np.asarray(CHASE_OFFSET_M),
+               np.broadcast_to(_chase_camera_rotation().as_quat(), (body_pos.shape[0], 4)))
+
+
+def _send_pose(rec: rr.RecordingStream, entity: str, time: rr.TimeColumn, translation: np.ndarray,
+               quaternion: np.ndarray) -> None:
+    """A Transform3D over ``time``: translations (n, 3) m, (x, y, z, w) quaternions (n, 4)."""
+    rec.send_columns(entity, indexes=[time], columns=[VectorColumn(rr.Transform3D, "translation", translation),
+                                                      VectorColumn(rr.Transform3D, "quaternion", quaternion)])
 
 
 def _unit(q: np.ndarray) -> np.ndarray:
-    """Quaternions (n, 4) scaled to unit length."""
-    return q / np.linalg.norm(q, axis=1, keepdims=True)
+    """Quaternions (..., 4) scaled to unit length."""
+    return q / np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Cross products a x b of vectors (..., 3) (broadcast)."""
+    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
+    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
+    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
 
 
 def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Hamilton products a b of (x, y, z, w) quaternions (n, 4): the rotation b, then a."""
-    av, aw, bv, bw = a[:, :3], a[:, 3:], b[:, :3], b[:, 3:]
-    return np.concatenate([aw * bv + bw * av + np.cross(av, bv), aw * bw - np.sum(av * bv, axis=1, keepdims=True)],
-                          axis=1)
+    """Hamilton products a b of (x, y, z, w) quaternions (..., 4) (broadcast): the rotation b, then a."""
+    av, aw, bv, bw = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
+    return np.concatenate([aw * bv + bw * av + _cross(av, bv), aw * bw - np.sum(av * bv, axis=-1, keepdims=True)],
+                          axis=-1)
 
 
 def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
-    """Vectors (n, 3) turned by unit (x, y, z, w) quaternions (n, 4)."""
-    u, w = q[:, :3], q[:, 3:]
-    t = 2.0 * np.cross(u, v)
-    return v + w * t + np.cross(u, t)
+    """Vectors (..., 3) turned by unit (x, y, z, w) quaternions (..., 4) (broadcast)."""
+    u, w = q[..., :3], q[..., 3:]
+    t = 2.0 * _cross(u, v)
+    return v + w * t + _cross(u, t)
 
 
 @functools.cache

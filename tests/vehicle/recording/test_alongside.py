@@ -2,35 +2,18 @@
 written after it holds, leaves the run bit for bit as it is unrecorded, and leaves no file when
 the run fails."""
 
+import numpy as np
 import pytest
 import rerun as rr
 from rerun.chunk import RrdReader
+from rrd_content import content as _content
 
 import vehicle.recording.alongside as alongside
 from vehicle.evaluation.scenario import load_scenario
 from vehicle.recording.alongside import run_recorded
 from vehicle.recording.rrd import send_window, write_recording
+from vehicle.recording.scene import motion_stride
 from wheelbrake.foundation.errors import SimulationError
-
-#: The columns that differ between any two recordings of a run: the row ids, the time it was written.
-_PER_WRITE = ("rerun.controls.RowId", "RecordingInfo:start_time")
-
-
-def _content(path):
-    """(entity, column) -> (times ns (n,), values (n,) as Python objects) of the recording at
-    ``path``, rows ordered by time then value (static rows at time -1), from every chunk."""
-    rows = {}
-    for chunk in RrdReader(path).stream().to_chunks():
-        batch = chunk.to_record_batch()
-        times = (batch.column("sim_time").cast("int64").to_pylist() if "sim_time" in batch.schema.names
-                 else [-1] * chunk.num_rows)
-        for column in batch.schema.names:
-            if column == "sim_time" or column in _PER_WRITE:
-                continue
-            values = batch.column(column).to_pylist()
-            rows.setdefault((chunk.entity_path, column), []).extend(
-                (t, repr(v)) for t, v in zip(times, values) if v is not None)
-    return {key: sorted(pairs) for key, pairs in rows.items()}
 
 
 @pytest.fixture(scope="module")
@@ -65,6 +48,9 @@ def test_the_recording_alongside_holds_every_entity_as_the_one_written_after(rec
     assert {f"/ecu/{key[len('ecu_'):]}" for key in s if key.startswith("ecu_") and key != "ecu_time_s"} <= entities
     steer = expected[("/plots/steer_wheel_deg", "Scalars:scalars")]
     assert len(steer) == round(recorded["eccentric"][0].scenario.duration / 1e-3) + 1  # every row once, in both
+    # the scene at every 10th row in both, though the windows alongside start anywhere
+    pose = expected[("/world/vehicle", "Transform3D:translation")]
+    np.testing.assert_allclose(np.array([t for t, _ in pose]) * 1e-9, s["time_s"][::10], atol=1e-9)
 
 
 def test_a_run_without_pass_bounds_is_recorded_alike_too(tmp_path, monkeypatch):
@@ -75,7 +61,7 @@ def test_a_run_without_pass_bounds_is_recorded_alike_too(tmp_path, monkeypatch):
     monkeypatch.setattr(alongside, "WINDOW_ROWS", 200)
     result = run_recorded(scenario, tmp_path / "along.rrd")
     expected = _same_content(write_recording(result, tmp_path / "after.rrd"), tmp_path / "along.rrd")
-    assert len(expected[("/world/vehicle", "Transform3D:translation")]) == len(result.series["time_s"])
+    assert len(expected[("/world/vehicle", "Transform3D:translation")]) == len(result.series["time_s"][::10])
 
 
 def test_a_run_recorded_alongside_is_the_run_unrecorded(recorded, alongside_run):
@@ -109,18 +95,25 @@ def test_a_failing_run_raises_its_error_and_leaves_the_previous_recording(tmp_pa
 
 def test_a_window_with_rows_of_one_time_base_only_sends_them(recorded, tmp_path):
     """The loop's last stretch may add ECU ticks but no recorded row (and a window may hold rows but
-    no tick): each goes out alone, every one of its rows."""
+    no tick): each goes out alone, every one of its rows; the scene at those of its rows that are
+    the run's every 10th (rows 1492..1500 of 1501: 1500; 1491..1499: none)."""
     s = recorded["eccentric"][0].series
     n, n_ecu = len(s["time_s"]), len(s["ecu_time_s"])
-    for name, (rows, ecu_rows) in {"ecu": (0, 3), "rows": (3, 0)}.items():
-        window = {k: v[len(v) - (ecu_rows if k.startswith("ecu_") else rows):] for k, v in s.items()}
-        assert len(window["time_s"]) == rows and len(window["ecu_time_s"]) == ecu_rows and n > 3 and n_ecu > 3
+    assert n == 1501 and motion_stride(s["time_s"]) == 10
+    cases = {"ecu": (0, 3, 0), "rows": (9, 0, 0), "rows without a scene row": (9, 0, 1)}
+    for name, (rows, ecu_rows, short) in cases.items():
+        window = {k: v[len(v) - short - (ecu_rows if k.startswith("ecu_") else rows):len(v) - short]
+                  for k, v in s.items()}
+        assert len(window["time_s"]) == rows and len(window["ecu_time_s"]) == ecu_rows and n_ecu > 3
         path = tmp_path / f"{name}.rrd"
         rec = rr.RecordingStream("wheelbrake")
         rec.save(path)
-        send_window(rec, window)
+        send_window(rec, window, first_row=n - short - rows, stride=10)
         rec.disconnect()
         content = _content(path)
         ecu = [pairs for (entity, _), pairs in content.items() if entity.startswith("/ecu/")]
+        plots = [pairs for (entity, _), pairs in content.items() if entity.startswith("/plots/")]
         world = [pairs for (entity, _), pairs in content.items() if entity.startswith("/world/")]
-        assert (len(ecu[0]) if ecu else 0) == ecu_rows and bool(world) == (rows > 0)
+        assert (len(ecu[0]) if ecu else 0) == ecu_rows, name
+        assert max(map(len, plots)) == max(rows, ecu_rows), name
+        assert {len(pairs) for pairs in world} == ({1} if rows and not short else set()), name

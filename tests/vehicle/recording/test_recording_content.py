@@ -1,6 +1,6 @@
 """The recording read back: the plots hold the run's SI series in engineering units over the whole
 run, every line (an instance of its entity, named in its style), lines only where the run has their
-series, every ECU signal SI, an instance per element, the chase camera."""
+series, every ECU signal SI, an instance per element, the chase camera at the display rate."""
 
 import math
 
@@ -10,6 +10,7 @@ from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
 from vehicle.recording.plots import CORNER_RGB, plot_tabs
+from vehicle.recording.scene import MOTION_PERIOD_S
 from wheelbrake.foundation.corners import CORNERS
 
 
@@ -166,8 +167,10 @@ def test_the_chase_camera_follows_the_cg_and_looks_at_it(recorded):
     result, path = recorded["ideal"]
     s = result.series
     times, translation = _rows(path, "Transform3D:translation")["/world/chase_camera"]
-    np.testing.assert_allclose(times, s["time_s"], atol=1e-9)
-    offset = translation - s["position_m"]
+    stride = round(MOTION_PERIOD_S / result.scenario.rates.record_dt)
+    assert stride == 10  # 100 Hz of 1 kHz rows
+    np.testing.assert_allclose(times, s["time_s"][::stride], atol=1e-9)
+    offset = translation - s["position_m"][::stride]
     np.testing.assert_allclose(offset, np.broadcast_to(offset[0], offset.shape), atol=1e-5)  # m; float32
     assert offset[0, 0] < -5.0 and offset[0, 2] > 2.0  # m: behind the car, above it
     _, quaternion = _rows(path, "Transform3D:quaternion")["/world/chase_camera"]

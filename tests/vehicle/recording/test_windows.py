@@ -1,9 +1,11 @@
-"""A recording goes out window by window: every row once, in order, and what the writer allocates
-stays bounded by a window, however long the run."""
+"""A recording goes out window by window: every row once, in order, the same recording whatever
+the windows, and what the writer allocates stays bounded by a window, however long the run."""
 
 import tracemalloc
 
 import numpy as np
+import rerun as rr
+from rrd_content import content as _content
 
 import vehicle.recording.rrd as rrd
 from vehicle.evaluation.scenario import load_scenario
@@ -18,6 +20,24 @@ def test_windows_cover_every_row_once_on_both_time_bases(recorded):
     for key in ("time_s", "ecu_time_s", "pressure_pa", "ecu_abs_active"):
         assert np.concatenate([w[key] for w in parts]).tobytes() == s[key].tobytes()
     assert all(w["time_s"][0] <= w["ecu_time_s"][0] + 5e-3 for w in parts)  # the time bases cut alike
+
+
+def test_windows_starting_anywhere_give_the_same_recording(recorded, tmp_path, monkeypatch):
+    """Windows of 137 rows (none starting on the scene's every 10th row but by chance): the same
+    rows of every entity as one window, the scene's at every 10th row of the run."""
+    result, one_window = recorded["eccentric"]
+    monkeypatch.setattr(rrd, "WINDOW_ROWS", 137)
+    path = tmp_path / "windows.rrd"
+    rec = rr.RecordingStream("wheelbrake")
+    rec.save(path)
+    rrd.send_run(rec, result)
+    rec.disconnect()
+    expected, got = _content(one_window), _content(path)
+    assert sorted(got) == sorted(expected)
+    for key, rows in expected.items():
+        assert got[key] == rows, key
+    times = np.array([t for t, _ in expected[("/world/tire_forces", "Arrows3D:vectors")]]) * 1e-9
+    np.testing.assert_allclose(times, result.series["time_s"][::10], atol=1e-9)
 
 
 def _recording_peak(duration_s, tmp_path):
