@@ -44,9 +44,10 @@ if TYPE_CHECKING:
 APPLICATION_ID = "wheelbrake"
 
 
-#: Rows of the physics time base sent between two flushes (the ECU's rows in proportion): a long
-#: run goes to the file window by window, so what the stream holds stays bounded (~1.3 MB a
-#: thousand rows), and a short run is one window, one flush.
+#: Rows of the physics time base sent between two flushes, give or take half of it (the ECU's rows
+#: in proportion): a long run goes to the file window by window, so what the stream holds stays
+#: bounded (the converted copies and the chunks of a window), and a short run is one window, one
+#: flush (10 s at 1 kHz, 10 001 rows, too: every window costs a chunk per entity).
 WINDOW_ROWS = 10_000
 
 
@@ -63,15 +64,17 @@ def write_recording(result: Result, path: str | Path) -> Path:
 
 def send_run(rec: rr.RecordingStream, result: Result) -> None:
     """Log every entity of ``result``'s recording on ``rec`` (module docstring): what is static once,
-    then the series window by window (:data:`WINDOW_ROWS`), each window flushed."""
+    then the series window by window (:data:`WINDOW_ROWS`), each window flushed (the last with
+    the events)."""
     s = result.series
     send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
     send_styles(rec, s)
     first_row, stride = 0, motion_stride(s["time_s"])
-    for window in windows(s, WINDOW_ROWS):
+    for i, window in enumerate(windows(s, WINDOW_ROWS)):
+        if i:
+            rec.flush()
         send_window(rec, window, first_row=first_row, stride=stride)
         first_row += len(window["time_s"])
-        rec.flush()
     send_events(rec, result.events)
     rec.flush()
 
@@ -112,9 +115,10 @@ def send_events(rec: rr.RecordingStream, events: list[tuple[float, str]]) -> Non
 
 
 def windows(s: Mapping[str, np.ndarray], rows: int) -> Iterator[dict[str, np.ndarray]]:
-    """The series ``s`` cut into windows of about ``rows`` rows of ``time_s`` each, each time base
+    """The series ``s`` cut into windows of ``rows`` rows of ``time_s`` each, give or take half of
+    it (as many as ``rows`` goes into the rows, rounded; one at least), each time base
     (``time_s``, ``ecu_time_s``) cut in the same proportion; views, in order, every row once."""
-    count = max(1, -(-len(s["time_s"]) // rows))
+    count = max(1, (len(s["time_s"]) + rows // 2) // rows)
     lengths = {key: len(values) for key, values in s.items()}
     for i in range(count):
         yield {key: values[lengths[key] * i // count:lengths[key] * (i + 1) // count] for key, values in s.items()}

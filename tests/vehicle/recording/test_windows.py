@@ -16,10 +16,18 @@ def test_windows_cover_every_row_once_on_both_time_bases(recorded):
     result, _ = recorded["ideal"]
     s = result.series
     parts = list(rrd.windows(s, 200))
-    assert len(parts) == -(-len(s["time_s"]) // 200)
+    assert len(s["time_s"]) == 1501 and len(parts) == 8  # 7.5 windows' worth
+    assert {len(w["time_s"]) for w in parts} == {187, 188}
     for key in ("time_s", "ecu_time_s", "pressure_pa", "ecu_abs_active"):
         assert np.concatenate([w[key] for w in parts]).tobytes() == s[key].tobytes()
     assert all(w["time_s"][0] <= w["ecu_time_s"][0] + 5e-3 for w in parts)  # the time bases cut alike
+    assert len(list(rrd.windows(s, 1400))) == 1 and len(list(rrd.windows(s, 1000))) == 2
+
+
+def test_a_10_s_run_at_1_khz_is_one_window():
+    """10 001 rows (the rows at 0 s and 10 s both): one window of rrd.WINDOW_ROWS, not two of half."""
+    s = {"time_s": np.arange(10_001) * 1e-3, "ecu_time_s": np.arange(2000) * 5e-3}
+    assert [len(w["time_s"]) for w in rrd.windows(s, rrd.WINDOW_ROWS)] == [10_001]
 
 
 def test_windows_starting_anywhere_give_the_same_recording(recorded, tmp_path, monkeypatch):
