@@ -111,15 +111,13 @@ def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geomet
     radius, width = g["wheel_radius_m"], g["wheel_width_m"]
     # cylinders run along z: turn them onto the wheel's spin axis (y)
     axis_to_y = Rotation.from_rotvec([np.pi / 2, 0.0, 0.0]).as_quat()
-    for c in CORNERS:
-        rec.log(f"world/vehicle/wheel/{c}/tire",
-                rr.Cylinders3D(lengths=[width], radii=[radius], quaternions=[axis_to_y], colors=[[30, 30, 30]]),
-                static=True)
-        rec.log(f"world/vehicle/wheel/{c}/spoke",
-                rr.LineStrips3D([[[0.0, -width / 2 - 0.01, 0.0], [radius, -width / 2 - 0.01, 0.0]],
-                                 [[0.0, width / 2 + 0.01, 0.0], [radius, width / 2 + 0.01, 0.0]]],
-                                colors=[[240, 200, 40]], radii=[0.02]),
-                static=True)
+    tire = rr.Cylinders3D(lengths=[width], radii=[radius], quaternions=[axis_to_y], colors=[[30, 30, 30]])
+    spoke = rr.LineStrips3D([[[0.0, -width / 2 - 0.01, 0.0], [radius, -width / 2 - 0.01, 0.0]],
+                             [[0.0, width / 2 + 0.01, 0.0], [radius, width / 2 + 0.01, 0.0]]],
+                            colors=[[240, 200, 40]], radii=[0.02])
+    for c in CORNERS:  # each wheel's own frame: the same drawing
+        rec.log(f"world/vehicle/wheel/{c}/tire", tire, static=True)
+        rec.log(f"world/vehicle/wheel/{c}/spoke", spoke, static=True)
     if target_path:
         path = np.array([[x, y, _ROAD_LAYER_M * (len(road_patches) + 1)] for x, y in target_path])
         low, high = body_pos[:, 0].min() - _ROAD_MARGIN_M, body_pos[:, 0].max() + _ROAD_MARGIN_M
