@@ -47,8 +47,8 @@ from wheelbrake.foundation.atomic import atomic_path
 if TYPE_CHECKING:
     from vehicle.evaluation.result import Result
 
-#: Rows of the physics time base in a window sent alongside, at the least (a window costs ~7 ms
-#: of CPU whatever its length, and ~8 us a row more, about half of it in rerun's own threads).
+#: Rows of the physics time base in a window sent alongside, at the least (a window costs ~5 ms
+#: of CPU whatever its length, a chunk per entity, and ~2.5 us a row more, most of it in rerun).
 WINDOW_ROWS = 4000
 #: Share of the time between two ``follow`` calls that the thread may send in, after the later one.
 PACE = 0.6
