@@ -34,9 +34,9 @@ _MU_FULL_SCALE = 1.2  # 1; dry asphalt peak friction, VEHICLE.md (colour scale o
 _ROAD_MARGIN_M = 15.0  # m; road drawn this far around the driven path (display only)
 _ROAD_LAYER_M = 0.004  # m; drawn thickness of a friction patch (display only)
 _FORCE_SCALE_M_PER_N = 1.0 / 5000.0  # m/N; tire-force arrows 1 m per 5 kN (display only)
-#: Sim time between two rows of the scene's motion (s; display only): 100 Hz, smooth on screen at
-#: any replay speed a viewer offers; the rows are those whose index is a multiple of the stride
-#: (:func:`motion_stride`), so a recording sent in windows of any rows holds the same ones.
+#: Sim time between two rows of the scene's motion (s; display only): 100 Hz, more than a screen
+#: shows of a replay at real time; the rows are those whose index in the run is a multiple of the
+#: stride (:func:`motion_stride`), so a recording sent in windows of any rows holds the same ones.
 MOTION_PERIOD_S = 0.01
 #: The 3D view's eye tracks a pinhole camera (a tracked camera gives the eye its pose): it follows
 #: the CG at a fixed offset in the world frame, looking at it, so the car stays in frame and keeps
