@@ -3,18 +3,21 @@
 Every time series goes out in one ``send_columns`` call per entity on the ``sim_time`` timeline
 (a duration, s), never per-step logging. Entities:
 
-    world/...                        the 3D scene (vehicle.recording.scene), SI
+    world/...                        the 3D scene (vehicle.recording.scene), SI; what moves at a
+                                     display rate (vehicle.recording.scene.MOTION_PERIOD_S)
     plots/<quantity>_<unit>/...      what the views plot, in engineering units (vehicle.recording.plots):
                                      plots/pressure_bar/{FL..RR}/{actual,setpoint}, plots/slip_pct/{FL..RR}/
-                                     {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel/{FL..RR}},
-                                     plots/current_a/{FL..RR}, plots/steer_wheel_deg, plots/yaw_rate_deg_s/
+                                     {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel},
+                                     plots/current_a, plots/steer_wheel_deg, plots/yaw_rate_deg_s/
                                      {actual,reference}, plots/sideslip_deg/{actual,estimate},
-                                     plots/slip_angle_deg/{FL..RR}, plots/accel_mps2/{longitudinal,lateral},
-                                     plots/energy_kj/{kinetic,brake,tire_slip,rolling_resistance,aero,
-                                     damping,drive} (the energy account, vehicle.model.energy_account)
-    ecu/<signal>[/{FL..RR}]          every signal of the ECU (stability.Supervisor.signals()) at its
+                                     plots/slip_angle_deg, plots/accel_mps2, plots/energy_kj; an entity
+                                     holds one line per instance: wheel, current_a, slip_angle_deg FL FR
+                                     RL RR; accel_mps2 longitudinal, lateral; energy_kj kinetic, brakes,
+                                     tire slip, rolling resistance, aerodynamic drag, dampers, drive (in)
+                                     (the energy account, vehicle.model.energy_account)
+    ecu/<signal>                     every signal of the ECU (stability.Supervisor.signals()) at its
                                      rate, SI as its name says: estimates, targets, active flags (0/1),
-                                     arbitration
+                                     arbitration; one instance per element (per-wheel: FL FR RL RR)
     events                           text: brake onset, ABS/ESC activity, verdicts
 
 The file carries the default blueprint of vehicle.recording.blueprint and is written atomically.
@@ -31,7 +34,7 @@ import rerun as rr
 from vehicle.recording.blueprint import blueprint
 from vehicle.recording.columns import ScalarColumn
 from vehicle.recording.plots import CORNER_RGB, send_plot_styles, send_plots, series_style
-from vehicle.recording.scene import send_motion, send_scene
+from vehicle.recording.scene import motion_stride, send_motion, send_scene
 from wheelbrake.foundation.atomic import atomic_path
 from wheelbrake.foundation.corners import CORNERS
 
@@ -41,9 +44,10 @@ if TYPE_CHECKING:
 APPLICATION_ID = "wheelbrake"
 
 
-#: Rows of the physics time base sent between two flushes (the ECU's rows in proportion): a long
-#: run goes to the file window by window, so what the stream holds stays bounded (~1.3 MB a
-#: thousand rows), and a short run is one window, one flush.
+#: Rows of the physics time base sent between two flushes, give or take half of it (the ECU's rows
+#: in proportion): a long run goes to the file window by window, so what the stream holds stays
+#: bounded (the converted copies and the chunks of a window), and a short run is one window, one
+#: flush (10 s at 1 kHz, 10 001 rows, too: every window costs a chunk per entity).
 WINDOW_ROWS = 10_000
 
 
@@ -60,13 +64,17 @@ def write_recording(result: Result, path: str | Path) -> Path:
 
 def send_run(rec: rr.RecordingStream, result: Result) -> None:
     """Log every entity of ``result``'s recording on ``rec`` (module docstring): what is static once,
-    then the series window by window (:data:`WINDOW_ROWS`), each window flushed."""
+    then the series window by window (:data:`WINDOW_ROWS`), each window flushed (the last with
+    the events)."""
     s = result.series
     send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
     send_styles(rec, s)
-    for window in windows(s, WINDOW_ROWS):
-        send_window(rec, window)
-        rec.flush()
+    first_row, stride = 0, motion_stride(s["time_s"])
+    for i, window in enumerate(windows(s, WINDOW_ROWS)):
+        if i:
+            rec.flush()
+        send_window(rec, window, first_row=first_row, stride=stride)
+        first_row += len(window["time_s"])
     send_events(rec, result.events)
     rec.flush()
 
@@ -78,14 +86,18 @@ def send_styles(rec: rr.RecordingStream, series: Mapping[str, np.ndarray]) -> No
     _send_ecu_styles(rec, series)
 
 
-def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray]) -> None:
+def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray], *, first_row: int = 0,
+                stride: int | None = None) -> None:
     """Every series entity over the rows of ``window`` (a run's series, or some consecutive rows
-    of it: ``ecu_*`` keys over ECU rows, the others over rows of ``time_s``; a time base without
-    rows in the window sends nothing of its entities)."""
+    of it: ``ecu_*`` keys over ECU rows, the others over rows of ``time_s``, the first of them row
+    ``first_row`` of the run; a time base without rows in the window sends nothing of its
+    entities). The scene's motion goes out at the rows whose index in the run is a multiple of
+    ``stride`` (the run's vehicle.recording.scene.motion_stride; None: the window's own, where it
+    holds two rows at least)."""
     time = rr.TimeColumn("sim_time", duration=window["time_s"])
     ecu_time = rr.TimeColumn("sim_time", duration=window["ecu_time_s"])
     if len(window["time_s"]):
-        send_motion(rec, window, time)
+        send_motion(rec, window, first_row, motion_stride(window["time_s"]) if stride is None else stride)
     send_plots(rec, window, time, ecu_time)
     if len(window["ecu_time_s"]):
         _send_ecu(rec, window, ecu_time)
@@ -103,43 +115,32 @@ def send_events(rec: rr.RecordingStream, events: list[tuple[float, str]]) -> Non
 
 
 def windows(s: Mapping[str, np.ndarray], rows: int) -> Iterator[dict[str, np.ndarray]]:
-    """The series ``s`` cut into windows of about ``rows`` rows of ``time_s`` each, each time base
+    """The series ``s`` cut into windows of ``rows`` rows of ``time_s`` each, give or take half of
+    it (as many as ``rows`` goes into the rows, rounded; one at least), each time base
     (``time_s``, ``ecu_time_s``) cut in the same proportion; views, in order, every row once."""
-    count = max(1, -(-len(s["time_s"]) // rows))
+    count = max(1, (len(s["time_s"]) + rows // 2) // rows)
     lengths = {key: len(values) for key, values in s.items()}
     for i in range(count):
         yield {key: values[lengths[key] * i // count:lengths[key] * (i + 1) // count] for key, values in s.items()}
 
 
-def _ecu_entities(s: Mapping[str, np.ndarray]) -> Iterator[tuple[str, str, int, int | None]]:
-    """(series key, entity, its column, the corner or None) of every ECU signal (:func:`_send_ecu`)."""
+def _ecu_entities(s: Mapping[str, np.ndarray]) -> Iterator[tuple[str, str, int]]:
+    """(series key, entity, its instances) of every ECU signal (:func:`_send_ecu`)."""
     for key, values in s.items():
-        if not key.startswith("ecu_") or key == "ecu_time_s":
-            continue
-        entity = "ecu/" + key[len("ecu_"):]
-        width = int(np.prod(values.shape[1:], dtype=int))
-        if width == 1:
-            yield key, entity, 0, None
-            continue
-        per_wheel = width == len(CORNERS)
-        for j in range(width):
-            yield key, f"{entity}/{CORNERS[j] if per_wheel else j}", j, j if per_wheel else None
+        if key.startswith("ecu_") and key != "ecu_time_s":
+            yield key, "ecu/" + key[len("ecu_"):], int(np.prod(values.shape[1:], dtype=int))
 
 
 def _send_ecu(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], ecu_time: rr.TimeColumn) -> None:
-    """Every ECU signal (series ``ecu_<name>``, on the ECU's time base) as ``ecu/<name>``, per-wheel
-    signals as ``ecu/<name>/{FL..RR}``, other vectors as ``ecu/<name>/<index>``; flags as 0/1."""
+    """Every ECU signal (series ``ecu_<name>``, on the ECU's time base) as ``ecu/<name>``, one
+    instance per element (per-wheel signals FL FR RL RR); flags as 0/1."""
     rows = len(s["ecu_time_s"])
-    for key, entity, column, _ in _ecu_entities(s):
-        _scalar(rec, entity, ecu_time, np.asarray(s[key], dtype=float).reshape(rows, -1)[:, column])
+    for key, entity, _ in _ecu_entities(s):
+        rec.send_columns(entity, indexes=[ecu_time], columns=[ScalarColumn(np.reshape(s[key], (rows, -1)))])
 
 
 def _send_ecu_styles(rec: rr.RecordingStream, s: Mapping[str, np.ndarray]) -> None:
-    """The per-wheel ECU signals in the corners' colours (static, once a run)."""
-    for _, entity, _, corner in _ecu_entities(s):
-        if corner is not None:
-            rec.log(entity, series_style(CORNERS[corner], CORNER_RGB[corner]), static=True)
-
-
-def _scalar(rec: rr.RecordingStream, entity: str, time: rr.TimeColumn, values: np.ndarray) -> None:
-    rec.send_columns(entity, indexes=[time], columns=[ScalarColumn(values)])
+    """The per-wheel ECU signals' instances named FL FR RL RR, in the corners' colours (static, once a run)."""
+    for _, entity, width in _ecu_entities(s):
+        if width == len(CORNERS):
+            rec.log(entity, series_style(CORNERS, CORNER_RGB), static=True)
