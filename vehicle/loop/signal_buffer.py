@@ -13,9 +13,10 @@ from numba.extending import intrinsic
 # copy table: a header (rows, runs, first non-finite row and its signal), then one entry per run
 _ROWS, _RUNS, _BAD_ROW, _BAD_SIGNAL = range(4)
 _HEADER = 4
-# a run's entry: source address, destination address of row 0, bytes between rows, bytes, signal, float64 words
-_SOURCE, _DESTINATION, _STRIDE, _BYTES, _SIGNAL, _FLOATS = range(6)
-_RUN_SIZE = 6
+# a run's entry: source address, destination address of row 0, bytes between rows, bytes, signal, float64
+# words, the signal's rows every how many rows (1: each)
+_SOURCE, _DESTINATION, _STRIDE, _BYTES, _SIGNAL, _FLOATS, _EVERY = range(7)
+_RUN_SIZE = 7
 
 
 @intrinsic
@@ -47,14 +48,21 @@ def _copy_float(typingctx, destination, source):
 
 @njit(cache=True)
 def _gather(table, j):
-    """Copy every run of the copy table into row ``j``, noting the first non-finite float64 (row,
-    signal) met; False (nothing copied) if j is out of range."""
+    """Copy every run of the copy table into row ``j`` (a signal kept every k rows: at the rows j
+    that k divides, into its row j / k), noting the first non-finite float64 (row, signal) met;
+    False (nothing copied) if j is out of range."""
     if not 0 <= j < table[_ROWS]:
         return False
     for r in range(table[_RUNS]):
         run = _HEADER + r * _RUN_SIZE
         source, count = table[run + _SOURCE], table[run + _BYTES]
-        destination = table[run + _DESTINATION] + j * table[run + _STRIDE]
+        row = j
+        every = table[run + _EVERY]
+        if every != 1:  # no division for the signals kept each row
+            if j % every != 0:
+                continue
+            row = j // every
+        destination = table[run + _DESTINATION] + row * table[run + _STRIDE]
         if table[run + _FLOATS]:
             for offset in range(0, count, 8):
                 if not math.isfinite(_copy_float(destination + offset, source + offset)) and table[_BAD_ROW] < 0:
@@ -82,25 +90,30 @@ class SignalBuffer:
         self.n = n
         self._sources: dict[str, np.ndarray] = {}
         self._arrays: dict[str, np.ndarray] = {}
+        self._every: dict[str, int] = {}
         self._names: list[str] = []
         self._table: np.ndarray | None = None
 
-    def add_array(self, name: str, source: np.ndarray) -> None:
-        """Record ``source`` (any shape, updated in place by its owner; floats as float64) as ``name``."""
+    def add_array(self, name: str, source: np.ndarray, *, every: int = 1) -> None:
+        """Record ``source`` (any shape, updated in place by its owner; floats as float64) as ``name``,
+        at each row, or at the rows ``every`` divides (row j into its row j / every)."""
         if name in self._sources:
             raise ValueError(f"signal {name!r} is recorded twice")
         if source.dtype.kind == "f" and source.dtype != np.float64:
             raise ValueError(f"signal {name!r}: a float signal is recorded as float64, got {source.dtype}")
+        if every < 1:
+            raise ValueError(f"signal {name!r}: every = {every}, expected a whole number >= 1")
         self._sources[name] = source
+        self._every[name] = every
 
     def allocate(self) -> None:
         """Fix the layout once every signal is added: each signal's array, and the copy table's runs
         (a source's elements in C order, adjacent ones merged into one run)."""
         self._names = list(self._sources)
-        runs: list[tuple[int, int, int, int, int, int]] = []
+        runs: list[tuple[int, int, int, int, int, int, int]] = []
         for s, name in enumerate(self._names):
-            source = self._sources[name]
-            array = self._arrays[name] = np.empty((self.n, *source.shape), dtype=source.dtype)
+            source, every = self._sources[name], self._every[name]
+            array = self._arrays[name] = np.empty((_kept(self.n, every), *source.shape), dtype=source.dtype)
             itemsize, stride = source.itemsize, array.strides[0]
             floats = int(source.dtype == np.float64)
             offsets = _byte_offsets(source)
@@ -108,7 +121,7 @@ class SignalBuffer:
             for e in range(1, offsets.size + 1):
                 if e == offsets.size or offsets[e] != offsets[e - 1] + itemsize:
                     runs.append((source.ctypes.data + int(offsets[start]), array.ctypes.data + start * itemsize,
-                                 stride, (e - start) * itemsize, s, floats))
+                                 stride, (e - start) * itemsize, s, floats, every))
                     start = e
         self._table = np.array([self.n, len(runs), -1, -1] + [v for run in runs for v in run], dtype=np.int64)
 
@@ -125,13 +138,14 @@ class SignalBuffer:
         return self._table
 
     def signal(self, name: str, start: int, stop: int) -> np.ndarray:
-        """One named signal over rows start..stop (a view of the buffer)."""
+        """One named signal over its rows start..stop (a view of the buffer)."""
         return self._arrays[name][start:stop]
 
     def series(self, count: int) -> dict[str, np.ndarray]:
-        """Every named signal over the first ``count`` samples: the buffer's own arrays, cut (each
-        C-contiguous, none sharing memory with another)."""
-        return {name: self._arrays[name][:count] for name in self._names}
+        """Every named signal over the first ``count`` rows (a signal kept every k rows: over those
+        of them k divides): the buffer's own arrays, cut (each C-contiguous, none sharing memory
+        with another)."""
+        return {name: self._arrays[name][:_kept(count, self._every[name])] for name in self._names}
 
     def first_nonfinite(self, start: int, stop: int) -> tuple[int, str] | None:
         """(row, signal name) of the first non-finite recorded float64 if it is in rows start..stop, or None."""
@@ -139,6 +153,11 @@ class SignalBuffer:
         if not start <= row < stop:
             return None
         return row, self._names[int(self._table[_BAD_SIGNAL])]
+
+
+def _kept(rows: int, every: int) -> int:
+    """How many of rows 0..rows-1 a signal kept at the rows ``every`` divides holds."""
+    return -(-rows // every)
 
 
 def _byte_offsets(view: np.ndarray) -> np.ndarray:

@@ -112,3 +112,26 @@ def test_series_are_the_buffers_own_arrays_one_per_signal():
 def test_only_float64_floats_are_recorded():
     with pytest.raises(ValueError, match="float64"):
         SignalBuffer(2).add_array("single", np.zeros(3, dtype=np.float32))
+
+
+def test_a_signal_kept_every_few_rows_holds_those_rows_only():
+    """every=3 over 7 rows: rows 0, 3 and 6 (3 of them, in rows 0..2 of its own); the others
+    neither copied nor checked."""
+    owner = Owner()
+    buf = SignalBuffer(7)
+    buf.add_array("head", owner.vector[0:3])
+    buf.add_array("sparse", owner.state[1], every=3)
+    buf.allocate()
+    for j in range(7):
+        owner.vector[0] = j
+        owner.state[1] = 10.0 * j
+        if j == 4:
+            owner.state[1, 0] = np.nan  # not kept: not seen
+        buf.record(j)
+    series = buf.series(7)
+    assert series["head"][:, 0].tolist() == list(range(7))
+    assert series["sparse"].shape == (3, 5) and series["sparse"][:, 0].tolist() == [0.0, 30.0, 60.0]
+    assert buf.first_nonfinite(0, 7) is None
+    assert buf.series(4)["sparse"].shape == (2, 5) and buf.series(3)["sparse"].shape == (1, 5)
+    with pytest.raises(ValueError, match="every = 0"):
+        SignalBuffer(3).add_array("x", owner.vector, every=0)
