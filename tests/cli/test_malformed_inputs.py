@@ -195,6 +195,8 @@ CASES = [
              "sine-dwell"),
     scenario("scenario-rate-not-multiple", "[pass]", "[rates]\ncontroller_dt_ms = 2.5\n[pass]",
              "rates.controller_dt", "whole multiple"),
+    scenario("scenario-scene-rate-not-multiple", "[pass]", "[rates]\nscene_dt_ms = 2.5\n[pass]",
+             "rates.scene_dt", "record_dt"),
     scenario("scenario-ecu-rate-not-multiple", "[pass]", "[ecu]\nsample_time_ms = 2.5\n[pass]", "ecu.sample_time"),
     scenario("scenario-sensor-rate-off-ecu-ticks", "[pass]", "[sensors.yaw_rate]\nsample_time_ms = 7.0\n[pass]",
              "sensors.yaw_rate.sample_time"),

@@ -29,16 +29,18 @@ class Result:
     ``position_m`` (n, 3), ``velocity_body_mps`` (n, 3), ``accel_body_mps2`` (n, 3), ``body_quat``
     (n, 4) w x y z, and per wheel (n, 4) ``wheel_speed_rad_s``, ``wheel_angle_rad``,
     ``road_wheel_angle_rad``, ``slip_ratio``, ``slip_angle_rad``, ``normal_load_n``, ``mu``,
-    ``tire_force_n`` (n, 4, 3), ``contact_point_m`` (n, 4, 3), ``wheel_pos_m`` (n, 4, 3),
-    ``wheel_quat`` (n, 4, 4); the brakes' ``pressure_setpoint_pa``, ``pressure_pa``,
+    ``tire_force_n`` (n, 4, 3); the brakes' ``pressure_setpoint_pa``, ``pressure_pa``,
     ``brake_torque_nm``, ``drive_torque_nm``, ``actuator_fault``, ``current_a`` and
     ``actuator_*`` (what the bank exposes); the ECU's ``ecu_*`` signals on their own time base
-    ``ecu_time_s``. ``metrics``: name -> SI value (vehicle.evaluation.metrics, vehicle.evaluation.fmvss126);
-    ``verdicts``: name -> {value, min, max, passed}; ``events``: (time s, text); what the
-    recording draws (geometry, friction patches, the path follower's target path); ``files``: every
-    data file the scenario and the run read (absolute paths, first-read order); ``energy``: the run's
-    energy account, J (vehicle.model.energy_account.energy_balance, with ``initial_wheel_spin_j``, the
-    wheels' share of the initial kinetic energy), its series ``energy_account_j`` (n, 10).
+    ``ecu_time_s``; what the 3D scene draws, ``scene_contact_point_m`` (m, 4, 3),
+    ``scene_wheel_pos_m`` (m, 4, 3), ``scene_wheel_quat`` (m, 4, 4) w x y z, at every rates.scene_dt
+    (a display rate; its rows are rows of ``time_s``: ``scene_time_s``, m of them). ``metrics``:
+    name -> SI value (vehicle.evaluation.metrics, vehicle.evaluation.fmvss126); ``verdicts``: name
+    -> {value, min, max, passed}; ``events``: (time s, text); what the recording draws (geometry,
+    friction patches, the path follower's target path); ``files``: every data file the scenario and
+    the run read (absolute paths, first-read order); ``energy``: the run's energy account, J
+    (vehicle.model.energy_account.energy_balance, with ``initial_wheel_spin_j``, the wheels' share
+    of the initial kinetic energy), its series ``energy_account_j`` (n, 10).
     """
 
     scenario: Scenario
@@ -78,7 +80,8 @@ class Result:
         """The run as flat columns over the recorded samples: ``time_s``, each scalar series, per-wheel
         series as ``<name>_FL`` ... ``<name>_RR``, vectors with ``_x _y _z`` (quaternions ``_w _x _y
         _z``) suffixes; the ECU's ``ecu_*`` signals, which change only at its ticks, held from each tick
-        to the next (as the ECU holds its outputs), booleans as 0/1 integers."""
+        to the next (as the ECU holds its outputs), booleans as 0/1 integers; not the scene's
+        ``scene_*`` poses (a display rate)."""
         s = self.series
         n = s["time_s"].shape[0]
         held = np.searchsorted(s["ecu_time_s"], s["time_s"] + 1e-12, side="right") - 1 if "ecu_time_s" in s else None

@@ -18,7 +18,8 @@ the value. Tables:
     [sensors]    file (models/ecu) + any sensor parameter, overriding that file
     [[faults]]   corner, kind, onset, value
     [rates]      physics_dt, controller_dt, driver_dt, record_dt (each a whole multiple of physics_dt;
-                 the ECU period is ecu.sample_time, the sensors' periods are in [sensors])
+                 the ECU period is ecu.sample_time, the sensors' periods are in [sensors]), scene_dt
+                 (a whole multiple of record_dt: the 3D scene's poses, display only)
     [metrics]    thresholds of vehicle.evaluation.metrics
     [fmvss126]   processing constants of vehicle.evaluation.fmvss126, check_lateral
     [handling]   definitions of the handling metrics (vehicle.evaluation.handling)
@@ -174,6 +175,8 @@ class Rates:
     controller_dt: float = quantity("s", gt=0.0, doc="actuator pressure-controller period")
     driver_dt: float = quantity("s", gt=0.0, doc="driver (steering, pedal, speed hold) period")
     record_dt: float = quantity("s", gt=0.0, doc="buffered sample period of the time series")
+    scene_dt: float = quantity("s", gt=0.0, doc="sample period of the 3D scene's poses (the scene_* series; "
+                               "display only), a whole multiple of record_dt")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -366,6 +369,11 @@ def scenario_from_table(table: dict[str, Any], *, file: Path) -> Scenario:
             steps_per_period(getattr(rates, key), rates.physics_dt, name=f"rates.{key}")
         except ValueError as exc:
             raise ParameterError(file, f"rates.{key}", getattr(rates, key), str(exc)) from None
+    try:
+        steps_per_period(rates.scene_dt, rates.record_dt, name="rates.scene_dt",
+                         step_name="the recorded sample period record_dt")
+    except ValueError as exc:
+        raise ParameterError(file, "rates.scene_dt", rates.scene_dt, str(exc)) from None
     _check_memory(header, rates, table, file)
 
     faults_raw = table.get("faults", [])

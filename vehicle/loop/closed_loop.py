@@ -78,8 +78,11 @@ _COMPILED_BANKS = (ControlledBank, IdealBank, LagBank, ValveModulatorBank)
 _PHYSICS_SIGNALS = ("speed_mps", "yaw_rad", "yaw_rate_rad_s", "sideslip_rad", "position_m", "velocity_body_mps",
                     "accel_body_mps2", "body_quat", "wheel_speed_rad_s", "wheel_angle_rad", "road_wheel_angle_rad",
                     "slip_ratio", "slip_angle_rad", "relaxed_slip_ratio", "relaxed_slip_angle_rad", "camber_rad",
-                    "normal_load_n", "rolling_radius_m", "tire_force_n", "aligning_moment_nm",
-                    "contact_point_m", "mu", "wheel_pos_m", "wheel_quat", "energy_account_j")
+                    "normal_load_n", "rolling_radius_m", "tire_force_n", "aligning_moment_nm", "mu",
+                    "energy_account_j")
+#: VehiclePhysics state the 3D scene draws, recorded at the scene's rows only (LoopParts.scene_every) as
+#: ``scene_<name>``, on the time base ``scene_time_s``.
+_SCENE_SIGNALS = ("contact_point_m", "wheel_pos_m", "wheel_quat")
 
 
 @dataclasses.dataclass
@@ -94,7 +97,8 @@ class LoopParts:
     ``steer_values``, ``pedal_values``: the same functions of an array of times (s), for the
     compiled stretches' tables (``steer_values`` None with the path follower).
     Steps: ``dt`` (s) each, ``n_steps`` in all; the driver every ``driver_every``, the ECU every
-    ``ecu_every``, a recorded row every ``record_every`` steps. ``drive_until``: the driver's speed
+    ``ecu_every``, a recorded row every ``record_every`` steps, the scene's poses every
+    ``scene_every`` rows. ``drive_until``: the driver's speed
     hold or throttle acts before this time (s); ``hold_speed``: the speed (m/s) the hold keeps at t = 0,
     rising at ``hold_rate`` (m/s^2), or None for the throttle ``throttle`` (1). ``rest_from``: from this
     time (s) the run stops at the first sample below ``rest_speed`` (m/s). ``max_pressure`` (Pa): a
@@ -117,6 +121,7 @@ class LoopParts:
     driver_every: int
     ecu_every: int
     record_every: int
+    scene_every: int
     drive_until: float
     hold_speed: float | None
     hold_rate: float
@@ -219,6 +224,8 @@ def run_loop(parts: LoopParts, *, progress: bool = False, compiled: bool = True,
     physics_views = physics.state_views()
     for name in _PHYSICS_SIGNALS:
         buffers.add_array(name, physics_views[name])
+    for name in _SCENE_SIGNALS:
+        buffers.add_array(f"scene_{name}", physics_views[name], every=p.scene_every)
     buffers.add_array("pressure_setpoint_pa", setpoint)
     buffers.add_array("pressure_pa", bank.pressure_pa)
     buffers.add_array("brake_torque_nm", brake_torque)
@@ -233,7 +240,7 @@ def run_loop(parts: LoopParts, *, progress: bool = False, compiled: bool = True,
         ecu_buffers.add_array(f"ecu_{name}", values)
     buffers.allocate()
     ecu_buffers.allocate()
-    series_of = functools.partial(_series, buffers, ecu_buffers)
+    series_of = functools.partial(_series, buffers, ecu_buffers, p.scene_every)
 
     j_ecu = 0
     bar = None
@@ -365,10 +372,13 @@ def run_loop(parts: LoopParts, *, progress: bool = False, compiled: bool = True,
     return series_of(j, j_ecu)
 
 
-def _series(buffers: SignalBuffer, ecu_buffers: SignalBuffer, rows: int, ecu_rows: int) -> dict[str, np.ndarray]:
-    """The series over the first ``rows`` samples and ``ecu_rows`` ECU ticks, with the position's
-    and acceleration's components as series of their own."""
+def _series(buffers: SignalBuffer, ecu_buffers: SignalBuffer, scene_every: int, rows: int, ecu_rows: int
+            ) -> dict[str, np.ndarray]:
+    """The series over the first ``rows`` samples and ``ecu_rows`` ECU ticks (the scene's over the
+    samples ``scene_every`` divides, their times ``scene_time_s``), with the position's and
+    acceleration's components as series of their own."""
     series = {**buffers.series(rows), **ecu_buffers.series(ecu_rows)}
+    series["scene_time_s"] = series["time_s"][::scene_every]
     series["x_m"] = series["position_m"][:, 0]
     series["y_m"] = series["position_m"][:, 1]
     series["accel_long_mps2"] = series["accel_body_mps2"][:, 0]

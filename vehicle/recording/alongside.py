@@ -40,8 +40,8 @@ from vehicle.evaluation import simulation
 from vehicle.evaluation.scenario import Scenario
 from vehicle.loop.closed_loop import run_loop, runs_stretches
 from vehicle.recording.blueprint import blueprint, layout
-from vehicle.recording.rrd import APPLICATION_ID, send_events, send_styles, send_window, write_recording
-from vehicle.recording.scene import motion_stride, send_scene
+from vehicle.recording.rrd import APPLICATION_ID, send_events, send_styles, send_window, window_of, write_recording
+from vehicle.recording.scene import send_scene
 from wheelbrake.foundation.atomic import atomic_path
 
 if TYPE_CHECKING:
@@ -199,9 +199,7 @@ class RecordingAlongside:
                     styled = True
                 start, ecu_start = self._sent
                 if rows > start or ecu_rows > ecu_start:  # the last stretch may add ECU ticks but no row
-                    send_window(paced, {key: values[ecu_start if key.startswith("ecu_") else start:]
-                                        for key, values in series.items()},
-                                first_row=start, stride=motion_stride(series["time_s"]))
+                    send_window(paced, window_of(series, start, rows, ecu_start, ecu_rows))
                     self._sent = (rows, ecu_rows)
                 if ended:
                     send_scene(self._rec, series, **self._drawing)

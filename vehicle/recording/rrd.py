@@ -3,8 +3,8 @@
 Every time series goes out in one ``send_columns`` call per entity on the ``sim_time`` timeline
 (a duration, s), never per-step logging. Entities:
 
-    world/...                        the 3D scene (vehicle.recording.scene), SI; what moves at a
-                                     display rate (vehicle.recording.scene.MOTION_PERIOD_S)
+    world/...                        the 3D scene (vehicle.recording.scene), SI; what moves at the
+                                     scene's rows (scene_time_s, every rates.scene_dt: a display rate)
     plots/<quantity>_<unit>/...      what the views plot, in engineering units (vehicle.recording.plots):
                                      plots/pressure_bar/{FL..RR}/{actual,setpoint}, plots/slip_pct/{FL..RR}/
                                      {actual,abs_target}, plots/speed_kmh/{vehicle,reference,wheel},
@@ -34,7 +34,7 @@ import rerun as rr
 from vehicle.recording.blueprint import blueprint
 from vehicle.recording.columns import ScalarColumn
 from vehicle.recording.plots import CORNER_RGB, send_plot_styles, send_plots, series_style
-from vehicle.recording.scene import motion_stride, send_motion, send_scene
+from vehicle.recording.scene import send_motion, send_scene
 from wheelbrake.foundation.atomic import atomic_path
 from wheelbrake.foundation.corners import CORNERS
 
@@ -69,12 +69,10 @@ def send_run(rec: rr.RecordingStream, result: Result) -> None:
     s = result.series
     send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
     send_styles(rec, s)
-    first_row, stride = 0, motion_stride(s["time_s"])
     for i, window in enumerate(windows(s, WINDOW_ROWS)):
         if i:
             rec.flush()
-        send_window(rec, window, first_row=first_row, stride=stride)
-        first_row += len(window["time_s"])
+        send_window(rec, window)
     send_events(rec, result.events)
     rec.flush()
 
@@ -86,18 +84,13 @@ def send_styles(rec: rr.RecordingStream, series: Mapping[str, np.ndarray]) -> No
     _send_ecu_styles(rec, series)
 
 
-def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray], *, first_row: int = 0,
-                stride: int | None = None) -> None:
-    """Every series entity over the rows of ``window`` (a run's series, or some consecutive rows
-    of it: ``ecu_*`` keys over ECU rows, the others over rows of ``time_s``, the first of them row
-    ``first_row`` of the run; a time base without rows in the window sends nothing of its
-    entities). The scene's motion goes out at the rows whose index in the run is a multiple of
-    ``stride`` (the run's vehicle.recording.scene.motion_stride; None: the window's own, where it
-    holds two rows at least)."""
+def send_window(rec: rr.RecordingStream, window: Mapping[str, np.ndarray]) -> None:
+    """Every series entity over the rows of ``window`` (a run's series, or a window of its rows,
+    :func:`window_of`; a time base without rows in the window sends nothing of its entities)."""
     time = rr.TimeColumn("sim_time", duration=window["time_s"])
     ecu_time = rr.TimeColumn("sim_time", duration=window["ecu_time_s"])
-    if len(window["time_s"]):
-        send_motion(rec, window, first_row, motion_stride(window["time_s"]) if stride is None else stride)
+    if len(window["scene_time_s"]):
+        send_motion(rec, window)
     send_plots(rec, window, time, ecu_time)
     if len(window["ecu_time_s"]):
         _send_ecu(rec, window, ecu_time)
@@ -116,12 +109,24 @@ def send_events(rec: rr.RecordingStream, events: list[tuple[float, str]]) -> Non
 
 def windows(s: Mapping[str, np.ndarray], rows: int) -> Iterator[dict[str, np.ndarray]]:
     """The series ``s`` cut into windows of ``rows`` rows of ``time_s`` each, give or take half of
-    it (as many as ``rows`` goes into the rows, rounded; one at least), each time base
-    (``time_s``, ``ecu_time_s``) cut in the same proportion; views, in order, every row once."""
+    it (as many as ``rows`` goes into the rows, rounded; one at least), ``ecu_time_s`` cut in the
+    same proportion (:func:`window_of`); views, in order, every row once."""
     count = max(1, (len(s["time_s"]) + rows // 2) // rows)
-    lengths = {key: len(values) for key, values in s.items()}
+    n, n_ecu = len(s["time_s"]), len(s["ecu_time_s"])
     for i in range(count):
-        yield {key: values[lengths[key] * i // count:lengths[key] * (i + 1) // count] for key, values in s.items()}
+        yield window_of(s, n * i // count, n * (i + 1) // count, n_ecu * i // count, n_ecu * (i + 1) // count)
+
+
+def window_of(s: Mapping[str, np.ndarray], start: int, stop: int, ecu_start: int, ecu_stop: int
+              ) -> dict[str, np.ndarray]:
+    """Rows ``start`` .. ``stop`` of the series ``s`` on ``time_s``, rows ``ecu_start`` .. ``ecu_stop``
+    of those on ``ecu_time_s`` (``ecu_*``), and the scene's rows (``scene_*``) among the former (its
+    times are times of ``time_s``); views."""
+    times, scene = s["time_s"], s["scene_time_s"]
+    first = int(np.searchsorted(scene, times[start])) if start < stop else len(scene)
+    last = int(np.searchsorted(scene, times[stop - 1], side="right")) if start < stop else len(scene)
+    cut = {"ecu_": slice(ecu_start, ecu_stop), "scene_": slice(first, last)}
+    return {key: values[cut.get(key[:key.find("_") + 1], slice(start, stop))] for key, values in s.items()}
 
 
 def _ecu_entities(s: Mapping[str, np.ndarray]) -> Iterator[tuple[str, str, int]]:

@@ -11,8 +11,8 @@ forward, z up; m). Entities:
     world/trajectory                 the CG path, static
     world/chase_camera               a camera following the CG: the 3D view's eye tracks it
 
-What moves (the body, the wheels, the tire forces, the chase camera) goes out at a display rate,
-every :data:`MOTION_PERIOD_S` of sim time, not at every recorded row.
+What moves (the body, the wheels, the tire forces, the chase camera) goes out at the scene's rows
+(the run's ``scene_time_s``, every rates.scene_dt: a display rate), not at every recorded row.
 """
 
 from __future__ import annotations
@@ -22,7 +22,6 @@ from typing import Any, Mapping
 
 import numpy as np
 import rerun as rr
-from scipy.spatial.transform import Rotation
 
 from vehicle.recording.columns import VectorColumn
 from wheelbrake.foundation.corners import CORNERS
@@ -34,10 +33,6 @@ _MU_FULL_SCALE = 1.2  # 1; dry asphalt peak friction, VEHICLE.md (colour scale o
 _ROAD_MARGIN_M = 15.0  # m; road drawn this far around the driven path (display only)
 _ROAD_LAYER_M = 0.004  # m; drawn thickness of a friction patch (display only)
 _FORCE_SCALE_M_PER_N = 1.0 / 5000.0  # m/N; tire-force arrows 1 m per 5 kN (display only)
-#: Sim time between two rows of the scene's motion (s; display only): 100 Hz, more than a screen
-#: shows of a replay at real time; the rows are those whose index in the run is a multiple of the
-#: stride (:func:`motion_stride`), so a recording sent in windows of any rows holds the same ones.
-MOTION_PERIOD_S = 0.01
 #: The 3D view's eye tracks a pinhole camera (a tracked camera gives the eye its pose): it follows
 #: the CG at a fixed offset in the world frame, looking at it, so the car stays in frame and keeps
 #: its heading on screen. (Tracking one of the car's own entities instead, the viewer sets the
@@ -80,18 +75,18 @@ def _send_road(rec: rr.RecordingStream, patches: list[tuple[float, float, float,
         fill_mode="solid", labels=[f"mu {m:.2f}" for m in table[:, 5]]), static=True)
 
 
-def _send_tire_forces(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], rows: slice,
+def _send_tire_forces(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], rows: np.ndarray,
                       time: rr.TimeColumn) -> None:
     """Tire forces as arrows from the contact points, in the world frame (wheel frame: x along
     the wheel's heading yaw + road-wheel angle, z up), ``_FORCE_SCALE_M_PER_N`` long per newton;
-    the ``rows`` of ``s``."""
+    at the scene's rows of ``s``, the ``rows`` of its other series."""
     heading = s["yaw_rad"][rows, None] + s["road_wheel_angle_rad"][rows]
     force = s["tire_force_n"][rows]
     cos, sin = np.cos(heading), np.sin(heading)
     world = np.stack([cos * force[..., 0] - sin * force[..., 1], sin * force[..., 0] + cos * force[..., 1],
                       force[..., 2]], axis=-1) * _FORCE_SCALE_M_PER_N
     rec.send_columns("world/tire_forces", indexes=[time],
-                     columns=[VectorColumn(rr.Arrows3D, "origins", s["contact_point_m"][rows]),
+                     columns=[VectorColumn(rr.Arrows3D, "origins", s["scene_contact_point_m"]),
                               VectorColumn(rr.Arrows3D, "vectors", world)])
 
 
@@ -110,7 +105,7 @@ def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geomet
                                              colors=g["body_colors"], fill_mode="solid"), static=True)
     radius, width = g["wheel_radius_m"], g["wheel_width_m"]
     # cylinders run along z: turn them onto the wheel's spin axis (y)
-    axis_to_y = Rotation.from_rotvec([np.pi / 2, 0.0, 0.0]).as_quat()
+    axis_to_y = [np.sin(np.pi / 4), 0.0, 0.0, np.cos(np.pi / 4)]  # (x, y, z, w): a quarter turn about x
     tire = rr.Cylinders3D(lengths=[width], radii=[radius], quaternions=[axis_to_y], colors=[[30, 30, 30]])
     spoke = rr.LineStrips3D([[[0.0, -width / 2 - 0.01, 0.0], [radius, -width / 2 - 0.01, 0.0]],
                              [[0.0, width / 2 + 0.01, 0.0], [radius, width / 2 + 0.01, 0.0]]],
@@ -131,36 +126,27 @@ def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geomet
             static=True)
 
 
-def motion_stride(time_s: np.ndarray) -> int:
-    """Rows between two rows of the scene's motion for a run whose time base starts ``time_s`` (s,
-    evenly spaced; its first two rows at least, else 1): :data:`MOTION_PERIOD_S` over the row
-    period, rounded, at least 1."""
-    if len(time_s) < 2:
-        return 1
-    return max(1, round(MOTION_PERIOD_S / float(time_s[1] - time_s[0])))
-
-
-def send_motion(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], first_row: int = 0, stride: int = 1) -> None:
-    """Log the scene's motion over the rows of ``s`` (a run's series, or a window of its rows, the
-    first of them row ``first_row`` of the run) whose index in the run is a multiple of ``stride``
-    (:func:`motion_stride`), as columns on ``sim_time``: the body, each wheel relative to it, the
-    tire forces, the chase camera. Nothing if no row is."""
-    rows = slice(-first_row % stride, None, stride)
-    times = s["time_s"][rows]
+def send_motion(rec: rr.RecordingStream, s: Mapping[str, np.ndarray]) -> None:
+    """Log the scene's motion over the scene's rows of ``s`` (a run's series, or a window of its
+    rows: ``scene_*`` over the scene's rows within those of ``time_s``) as columns on ``sim_time``:
+    the body, each wheel relative to it, the tire forces, the chase camera. Nothing if it has no
+    scene row."""
+    times = s["scene_time_s"]
     if not len(times):
         return
+    rows = np.searchsorted(s["time_s"], times)  # the scene's rows are rows of time_s: the same times
     time = rr.TimeColumn("sim_time", duration=times)
     body_pos = s["position_m"][rows]
     body_quat = _xyzw(s["body_quat"][rows])
     _send_pose(rec, "world/vehicle", time, body_pos, body_quat)
     body_inverse = (_unit(body_quat) * np.array([-1.0, -1.0, -1.0, 1.0]))[:, None]  # (n, 1, 4): each wheel
-    local_pos = _rotate(body_inverse, s["wheel_pos_m"][rows] - body_pos[:, None])
-    local_quat = _product(body_inverse, _unit(_xyzw(s["wheel_quat"][rows])))
+    local_pos = _rotate(body_inverse, s["scene_wheel_pos_m"] - body_pos[:, None])
+    local_quat = _product(body_inverse, _unit(_xyzw(s["scene_wheel_quat"])))
     for i, c in enumerate(CORNERS):
         _send_pose(rec, f"world/vehicle/wheel/{c}", time, local_pos[:, i], local_quat[:, i])
     _send_tire_forces(rec, s, rows, time)
     _send_pose(rec, CHASE_CAMERA_ENTITY, time, body_pos + np.asarray(CHASE_OFFSET_M),
-               np.broadcast_to(_chase_camera_rotation().as_quat(), (body_pos.shape[0], 4)))
+               np.broadcast_to(_chase_camera_quaternion(), (body_pos.shape[0], 4)))
 
 
 def _send_pose(rec: rr.RecordingStream, entity: str, time: rr.TimeColumn, translation: np.ndarray,
@@ -197,10 +183,27 @@ def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 @functools.cache
-def _chase_camera_rotation() -> Rotation:
-    """The chase camera's orientation: camera frame RDF (x right, y down, z forward) -> world, its
-    z axis from the camera toward the CG."""
+def _chase_camera_quaternion() -> np.ndarray:
+    """The chase camera's orientation, an (x, y, z, w) quaternion: camera frame RDF (x right, y
+    down, z forward) -> world, its z axis from the camera toward the CG."""
     forward = -np.asarray(CHASE_OFFSET_M) / np.linalg.norm(CHASE_OFFSET_M)
     right = np.cross(forward, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
-    return Rotation.from_matrix(np.column_stack([right, np.cross(forward, right), forward]))
+    return _matrix_quaternion(np.column_stack([right, np.cross(forward, right), forward]))
+
+
+def _matrix_quaternion(m: np.ndarray) -> np.ndarray:
+    """The (x, y, z, w) unit quaternion of rotation matrix ``m`` (3, 3) (Shepperd: from its largest
+    diagonal term, for accuracy)."""
+    trace = np.trace(m)
+    k = int(np.argmax([m[0, 0], m[1, 1], m[2, 2], trace]))
+    if k == 3:
+        q = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1], 1.0 + trace])
+    else:
+        i, j, h = k, (k + 1) % 3, (k + 2) % 3
+        q = np.empty(4)
+        q[i] = 1.0 + 2.0 * m[i, i] - trace
+        q[j] = m[j, i] + m[i, j]
+        q[h] = m[h, i] + m[i, h]
+        q[3] = m[h, j] - m[j, h]
+    return q / np.linalg.norm(q)

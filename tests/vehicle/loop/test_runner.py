@@ -28,5 +28,8 @@ def test_the_recorded_drive_torque_and_rolling_radius_are_what_the_physics_recei
     assert (drive[holding & (t > 0.05)][:, :2] > 0.0).all() and (drive[:, 2:] == 0.0).all()
     assert (drive[t > scenario.driver.speed.until + 1e-3] == 0.0).all()
     tire = load_vehicle(scenario.vehicle.name).tire
-    deflection = np.maximum(tire.unloaded_radius - np.linalg.norm(s["wheel_pos_m"] - s["contact_point_m"], axis=2), 0.0)
-    assert np.allclose(s["rolling_radius_m"], tire.unloaded_radius - tire.rolling_radius_factor * deflection, atol=1e-9)
+    lever = s["scene_wheel_pos_m"] - s["scene_contact_point_m"]  # at the scene's rows, every 10th
+    deflection = np.maximum(tire.unloaded_radius - np.linalg.norm(lever, axis=2), 0.0)
+    radius = s["rolling_radius_m"][np.searchsorted(t, s["scene_time_s"])]
+    assert len(radius) == 101 and np.array_equal(s["scene_time_s"], t[::10])
+    assert np.allclose(radius, tire.unloaded_radius - tire.rolling_radius_factor * deflection, atol=1e-9)

@@ -11,8 +11,7 @@ from rrd_content import content as _content
 import vehicle.recording.alongside as alongside
 from vehicle.evaluation.scenario import load_scenario
 from vehicle.recording.alongside import run_recorded
-from vehicle.recording.rrd import send_window, write_recording
-from vehicle.recording.scene import motion_stride
+from vehicle.recording.rrd import send_window, window_of, write_recording
 from wheelbrake.foundation.errors import SimulationError
 
 
@@ -99,16 +98,15 @@ def test_a_window_with_rows_of_one_time_base_only_sends_them(recorded, tmp_path)
     the run's every 10th (rows 1492..1500 of 1501: 1500; 1491..1499: none)."""
     s = recorded["eccentric"][0].series
     n, n_ecu = len(s["time_s"]), len(s["ecu_time_s"])
-    assert n == 1501 and motion_stride(s["time_s"]) == 10
+    assert n == 1501 and np.array_equal(s["scene_time_s"], s["time_s"][::10])
     cases = {"ecu": (0, 3, 0), "rows": (9, 0, 0), "rows without a scene row": (9, 0, 1)}
     for name, (rows, ecu_rows, short) in cases.items():
-        window = {k: v[len(v) - short - (ecu_rows if k.startswith("ecu_") else rows):len(v) - short]
-                  for k, v in s.items()}
+        window = window_of(s, n - short - rows, n - short, n_ecu - short - ecu_rows, n_ecu - short)
         assert len(window["time_s"]) == rows and len(window["ecu_time_s"]) == ecu_rows and n_ecu > 3
         path = tmp_path / f"{name}.rrd"
         rec = rr.RecordingStream("wheelbrake")
         rec.save(path)
-        send_window(rec, window, first_row=n - short - rows, stride=10)
+        send_window(rec, window)
         rec.disconnect()
         content = _content(path)
         ecu = [pairs for (entity, _), pairs in content.items() if entity.startswith("/ecu/")]

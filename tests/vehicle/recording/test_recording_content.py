@@ -10,7 +10,6 @@ from rerun.chunk import RrdReader
 from scipy.spatial.transform import Rotation
 
 from vehicle.recording.plots import CORNER_RGB, plot_tabs
-from vehicle.recording.scene import MOTION_PERIOD_S
 from wheelbrake.foundation.corners import CORNERS
 
 
@@ -167,10 +166,9 @@ def test_the_chase_camera_follows_the_cg_and_looks_at_it(recorded):
     result, path = recorded["ideal"]
     s = result.series
     times, translation = _rows(path, "Transform3D:translation")["/world/chase_camera"]
-    stride = round(MOTION_PERIOD_S / result.scenario.rates.record_dt)
-    assert stride == 10  # 100 Hz of 1 kHz rows
-    np.testing.assert_allclose(times, s["time_s"][::stride], atol=1e-9)
-    offset = translation - s["position_m"][::stride]
+    assert np.array_equal(s["scene_time_s"], s["time_s"][::10])  # 100 Hz of 1 kHz rows
+    np.testing.assert_allclose(times, s["scene_time_s"], atol=1e-9)
+    offset = translation - s["position_m"][::10]
     np.testing.assert_allclose(offset, np.broadcast_to(offset[0], offset.shape), atol=1e-5)  # m; float32
     assert offset[0, 0] < -5.0 and offset[0, 2] > 2.0  # m: behind the car, above it
     _, quaternion = _rows(path, "Transform3D:quaternion")["/world/chase_camera"]

@@ -18,8 +18,10 @@ def test_windows_cover_every_row_once_on_both_time_bases(recorded):
     parts = list(rrd.windows(s, 200))
     assert len(s["time_s"]) == 1501 and len(parts) == 8  # 7.5 windows' worth
     assert {len(w["time_s"]) for w in parts} == {187, 188}
-    for key in ("time_s", "ecu_time_s", "pressure_pa", "ecu_abs_active"):
+    for key in ("time_s", "ecu_time_s", "pressure_pa", "ecu_abs_active", "scene_time_s", "scene_wheel_quat"):
         assert np.concatenate([w[key] for w in parts]).tobytes() == s[key].tobytes()
+    for w in parts:  # the scene's rows of a window are rows of the window
+        assert np.isin(w["scene_time_s"], w["time_s"]).all()
     assert all(w["time_s"][0] <= w["ecu_time_s"][0] + 5e-3 for w in parts)  # the time bases cut alike
     assert len(list(rrd.windows(s, 1400))) == 1 and len(list(rrd.windows(s, 1000))) == 2
 
@@ -27,6 +29,7 @@ def test_windows_cover_every_row_once_on_both_time_bases(recorded):
 def test_a_10_s_run_at_1_khz_is_one_window():
     """10 001 rows (the rows at 0 s and 10 s both): one window of rrd.WINDOW_ROWS, not two of half."""
     s = {"time_s": np.arange(10_001) * 1e-3, "ecu_time_s": np.arange(2000) * 5e-3}
+    s["scene_time_s"] = s["time_s"][::10]
     assert [len(w["time_s"]) for w in rrd.windows(s, rrd.WINDOW_ROWS)] == [10_001]
 
 
