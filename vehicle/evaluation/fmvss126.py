@@ -17,6 +17,7 @@ import math
 
 import numpy as np
 
+from vehicle.evaluation.lowpass import butterworth_sos, sosfiltfilt
 from wheelbrake.foundation.parameters import quantity
 
 
@@ -73,18 +74,15 @@ class SineDwellResult:
 
 def phaseless_lowpass(values: np.ndarray, *, cutoff_hz: float, sample_rate_hz: float, order: int) -> np.ndarray:
     """Butterworth low-pass of ``order`` poles run forward and backward (zero phase, 2 x order
-    poles); ``values`` shape (n,) sampled uniformly."""
-    from scipy import signal  # 0.6 s to import: only runs that are scored by FMVSS 126 pay it
-
-    return signal.sosfiltfilt(_butterworth(order, cutoff_hz, sample_rate_hz).copy(), values)
+    poles); ``values`` shape (n,) float64 sampled uniformly at ``sample_rate_hz`` (Hz), cutoff in Hz.
+    The same bits as scipy.signal.sosfiltfilt of scipy.signal.butter's sections (vehicle.evaluation.lowpass)."""
+    return sosfiltfilt(_butterworth(order, cutoff_hz, sample_rate_hz), values)
 
 
 @functools.cache
 def _butterworth(order: int, cutoff_hz: float, sample_rate_hz: float) -> np.ndarray:
-    """The low-pass's second-order sections, designed once per filter (1.3 ms a design)."""
-    from scipy import signal
-
-    sos = signal.butter(order, cutoff_hz, fs=sample_rate_hz, output="sos")
+    """The low-pass's second-order sections, designed once per filter."""
+    sos = butterworth_sos(order, cutoff_hz, sample_rate_hz)
     sos.flags.writeable = False
     return sos
 

@@ -1,5 +1,8 @@
 """vehicle.evaluation.lowpass against scipy.signal, bit for bit: the Butterworth design and the
-forward-backward filter."""
+forward-backward filter, and the FMVSS 126 path running without scipy.signal."""
+
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -112,3 +115,11 @@ def test_signals_and_sections_it_cannot_filter_are_refused():
     with pytest.raises(ValueError, match="all ones"):
         sosfiltfilt(unnormalised, np.zeros(100))
 
+
+def test_a_sine_with_dwell_run_is_scored_without_scipy_signal():
+    code = ("import sys, wheelbrake as wb\n"
+            "result = wb.simulate('sine_steer_80kmh')\n"
+            "assert any(k.startswith('fmvss126_') for k in result.metrics), sorted(result.metrics)\n"
+            "print(sorted(m for m in sys.modules if m.startswith('scipy.signal')))\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
