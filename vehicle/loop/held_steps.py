@@ -16,15 +16,14 @@ stretch takes it (vehicle.loop.ecu_tick) and records the ECU's row, and returns 
 sensors' noise numbers need a refill (every few hundred ticks), so a stretch runs from one
 buffered-signal check to the next.
 
-Measured (benchmarks/loop.py's maneuver, 2-core machine under load; the whole run against a bare
-mj_step loop in the same process): eccentric + SMC 2.3x with the ECU ticks and the speed hold in
-the stretches (49 stretches in 10 s; 2.8x when each speed-hold tick returned to Python), 3.8x with
-a compiled tick between stretches, 5.1x with the Python ECU and sensors; ideal 1.9x, lag 2.1x,
-valve 2.2x, ball screw 2.3x; the path follower's lane change (``ratio_path_follower``, eccentric +
-SMC, 10 s) 2.7x with its ticks in the stretches, as the sine with dwell's 2.7x in the same run, and
-7.1x (2.8x) when its runs took the per-step Python path; numba's dispatch
-of the arguments costs ~2 us a call (~4 us with the controller-sample arguments), once per
-stretch, and a compiled ECU tick inside a stretch ~0.4 us.
+Measured (benchmarks/loop.py's maneuver, 2-core machine; the whole run against a bare mj_step
+loop in the same process): eccentric + SMC 2.0x (9.1 us a 1 ms step against 4.6 us; 7.8 us of it in
+the stretches, 49 of them in 10 s), ideal 1.7x, lag 1.9x, valve 2.0x, ball screw 1.9x, the path
+follower's lane change 1.9x; 4.7x with the Python reference ECU and sensors. Two things gave the
+stretches a fifth of their time back: their arrays borrowed for the call
+(wheelbrake.foundation.borrowed; numba counted ~460 references a step with atomic increments) and
+MuJoCo's profiler off while they step (vehicle.model.untimed). numba's dispatch of the arguments costs
+~15-25 us a call, once per stretch, and a compiled ECU tick inside a stretch ~0.4 us.
 """
 
 from __future__ import annotations
