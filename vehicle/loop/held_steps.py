@@ -19,7 +19,7 @@ buffered-signal check to the next.
 Measured (benchmarks/loop.py's maneuver, 2-core machine; the whole run against a bare mj_step
 loop in the same process): eccentric + SMC 2.0x (9.1 us a 1 ms step against 4.6 us; 7.8 us of it in
 the stretches, 49 of them in 10 s), ideal 1.7x, lag 1.9x, valve 2.0x, ball screw 1.9x, the path
-follower's lane change 1.9x; 4.7x with the Python reference ECU and sensors. Two things gave the
+follower's lane change 1.9x; 3.8x with the Python reference ECU and sensors. Two things gave the
 stretches a fifth of their time back: their arrays borrowed for the call
 (wheelbrake.foundation.borrowed; numba counted ~460 references a step with atomic increments) and
 MuJoCo's profiler off while they step (vehicle.model.untimed). numba's dispatch of the arguments costs
