@@ -373,7 +373,8 @@ def scenario_from_table(table: dict[str, Any], *, file: Path) -> Scenario:
         steps_per_period(rates.scene_dt, rates.record_dt, name="rates.scene_dt",
                          step_name="the recorded sample period record_dt")
     except ValueError as exc:
-        raise ParameterError(file, "rates.scene_dt", rates.scene_dt, str(exc)) from None
+        raise ParameterError(file, "rates.scene_dt", rates.scene_dt,
+                             f"{exc} (set rates.scene_dt_ms to a whole multiple of rates.record_dt_ms)") from None
     _check_memory(header, rates, table, file)
 
     faults_raw = table.get("faults", [])
