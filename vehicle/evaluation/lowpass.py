@@ -173,14 +173,13 @@ def _zpk2sos_nearest(z: np.ndarray, p: np.ndarray, k: np.floating) -> np.ndarray
     return sos
 
 
-def _cplxreal(z: np.ndarray, tol: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def _cplxreal(z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """scipy's _cplxreal: (one of each complex-conjugate pair, averaged, sorted by real part; the
     real values, sorted). ValueError for a complex value without its conjugate."""
     z = np.atleast_1d(z)
     if z.size == 0:
         return z, z
-    if tol is None:
-        tol = 100 * np.finfo((1.0 * z).dtype).eps
+    tol = 100 * np.finfo((1.0 * z).dtype).eps
     z = z[np.lexsort((abs(z.imag), z.real))]
     real_indices = abs(z.imag) <= tol * abs(z)
     zr = z[real_indices].real

@@ -20,6 +20,7 @@ from __future__ import annotations
 import functools
 from typing import Any, Mapping
 
+import mujoco
 import numpy as np
 import rerun as rr
 
@@ -189,21 +190,6 @@ def _chase_camera_quaternion() -> np.ndarray:
     forward = -np.asarray(CHASE_OFFSET_M) / np.linalg.norm(CHASE_OFFSET_M)
     right = np.cross(forward, [0.0, 0.0, 1.0])
     right /= np.linalg.norm(right)
-    return _matrix_quaternion(np.column_stack([right, np.cross(forward, right), forward]))
-
-
-def _matrix_quaternion(m: np.ndarray) -> np.ndarray:
-    """The (x, y, z, w) unit quaternion of rotation matrix ``m`` (3, 3) (Shepperd: from its largest
-    diagonal term, for accuracy)."""
-    trace = np.trace(m)
-    k = int(np.argmax([m[0, 0], m[1, 1], m[2, 2], trace]))
-    if k == 3:
-        q = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1], 1.0 + trace])
-    else:
-        i, j, h = k, (k + 1) % 3, (k + 2) % 3
-        q = np.empty(4)
-        q[i] = 1.0 + 2.0 * m[i, i] - trace
-        q[j] = m[j, i] + m[i, j]
-        q[h] = m[h, i] + m[i, h]
-        q[3] = m[h, j] - m[j, h]
-    return q / np.linalg.norm(q)
+    wxyz = np.empty(4)
+    mujoco.mju_mat2Quat(wxyz, np.column_stack([right, np.cross(forward, right), forward]).ravel())
+    return _xyzw(wxyz)
