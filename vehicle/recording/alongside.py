@@ -2,16 +2,19 @@
 
 The loop's signal buffers are preallocated, one array per signal, filled row by row, and the rows
 it has checked are final (vehicle.loop.closed_loop.run_loop's ``follow``). :class:`RecordingAlongside`
-is that ``follow``: once the loop has checked :data:`WINDOW_ROWS` rows more than went out, its
-thread sends them (and the ECU's rows up to where the loop is) as one window, the same entities as
-the recording written after the run (vehicle.recording.rrd), while the loop steps on. Once the
-loop has ended (:meth:`RecordingAlongside.loop_ended`) the thread sends the last rows and the static
-scene, which spans the whole path, while the run is scored; :meth:`RecordingAlongside.finish` sends
-the events and verdicts and renames the file into place (wheelbrake.foundation.atomic). The
-blueprint shows the events view only if there are events: where that is known at the start (a run
-with pass bounds has its verdicts) it goes out with the first window, else after the events; either
-way after some data (the recording's properties at least), so it is sent active as well as default,
-and a viewer that has laid the recording out by then takes it. An error or an interrupt before
+is that ``follow``: its thread opens the file while the loop starts, sends what is known from the
+first ``follow`` call on (the lines' styles, the car's drawing, the layout) and, once the loop has
+checked :data:`WINDOW_ROWS` rows more than went out, sends them (and the ECU's rows up to where
+the loop is) as one window, the same entities as the recording written after the run
+(vehicle.recording.rrd), while the loop steps on. Once the loop has ended
+(:meth:`RecordingAlongside.loop_ended`) the thread sends the last rows and the rest of the scene,
+which spans the whole path, and has the stream write out what it holds, while the run is scored;
+:meth:`RecordingAlongside.finish` sends the events and verdicts and puts the file in place
+(wheelbrake.foundation.atomic). The blueprint shows the events view only if there are events:
+where that is known at the start (a run with pass bounds has its verdicts) it goes out at the first
+``follow`` call, else after the events; either way after some data (the recording's properties at
+least), so it is sent active as well as default, and a viewer that has laid the recording out by
+then takes it. An error or an interrupt before
 :meth:`RecordingAlongside.finish` leaves no file: leaving the context manager stops the thread and
 removes the temporary file. :func:`run_recorded` runs a scenario so.
 
@@ -20,8 +23,9 @@ GIL (vehicle.loop.held_steps), and a thread that wants the GIL from a running on
 interpreter's switch interval (5 ms) before it may take it. So the thread sends only in the time
 just after a ``follow`` call, while the loop is in its next stretch: at most :data:`PACE` of the
 time between the last two calls, then it waits for the next call (a send is one rerun call, a
-fraction of a millisecond). The loop, back from the stretch, finds the GIL free. After the loop
-has ended the thread sends the rest unpaced.
+fraction of a millisecond). The loop, back from the stretch, finds the GIL free; a ``follow`` call
+wakes the thread only where it has something to send. After the loop has ended the thread sends
+the rest unpaced.
 """
 
 from __future__ import annotations
@@ -41,7 +45,7 @@ from vehicle.evaluation.scenario import Scenario
 from vehicle.loop.closed_loop import run_loop, runs_stretches
 from vehicle.recording.blueprint import blueprint, layout
 from vehicle.recording.rrd import APPLICATION_ID, send_events, send_styles, send_window, window_of, write_recording
-from vehicle.recording.scene import send_scene
+from vehicle.recording.scene import send_car, send_surroundings
 from wheelbrake.foundation.atomic import atomic_path
 
 if TYPE_CHECKING:
@@ -96,12 +100,14 @@ class RecordingAlongside:
         self._events = events
         self._laid_out = False  # the blueprint went out
         self._files = contextlib.ExitStack()
-        self._rec: rr.RecordingStream | None = None
+        self._tmp: Path | None = None  # the file being written
+        self._rec: rr.RecordingStream | None = None  # its stream, opened by the thread
         self._ready = threading.Condition()
         self._series_of: SeriesOf | None = None
         self._rows = (0, 0)  # rows, ECU rows the loop has checked
         self._sent = (0, 0)  # rows, ECU rows sent
         self._called = -1.0  # s (perf_counter); the last follow call
+        self._wake_at = 1  # rows checked from which a follow call wakes the thread (0: any call)
         self._until = 0.0  # s (perf_counter); the thread may send until then
         self._ended = False  # the loop has ended: send what is left, unpaced
         self._stopped = False  # the run failed: send nothing more
@@ -110,9 +116,7 @@ class RecordingAlongside:
         self._thread = threading.Thread(target=self._send_windows, name="recording alongside", daemon=True)
 
     def __enter__(self) -> RecordingAlongside:
-        tmp = self._files.enter_context(atomic_path(self.path))
-        self._rec = rr.RecordingStream(APPLICATION_ID, recording_id=self._recording_id)
-        self._rec.save(tmp)
+        self._tmp = self._files.enter_context(atomic_path(self.path))
         self._thread.start()
         return self
 
@@ -124,7 +128,8 @@ class RecordingAlongside:
                 self._until = now + PACE * (now - self._called)
             self._called = now
             self._series_of, self._rows = series_of, (rows, ecu_rows)
-            self._ready.notify()
+            if rows >= self._wake_at:
+                self._ready.notify()
 
     def loop_ended(self) -> None:
         """The loop has ended (its last ``follow`` call made): the thread sends the rows not yet
@@ -173,41 +178,55 @@ class RecordingAlongside:
         """Wait, if the loop is out of its stretch by now, for its next ``follow`` call; False if
         the run failed meanwhile (send nothing more)."""
         with self._ready:
+            self._wake_at = 0
             while not (self._stopped or self._ended) and time.perf_counter() > self._until:
                 self._ready.wait()
             return not self._stopped
 
     def _send_windows(self) -> None:
-        """The thread: send each window once the loop has checked it, the rest once it has ended."""
-        paced = _Paced(self._rec, self._pace)
+        """The thread: open the stream, send what is known once the loop has started, each window
+        once the loop has checked it, the rest once it has ended."""
         try:
-            styled = False
+            self._rec = rr.RecordingStream(APPLICATION_ID, recording_id=self._recording_id)
+            self._rec.save(self._tmp)
+            paced = _Paced(self._rec, self._pace)
+            started = False
             while True:
                 with self._ready:
-                    while not (self._stopped or self._ended) and self._rows[0] - self._sent[0] < WINDOW_ROWS:
+                    self._wake_at = self._sent[0] + WINDOW_ROWS if started else 1
+                    while not (self._stopped or self._ended or self._series_of is not None and (
+                            not started or self._rows[0] - self._sent[0] >= WINDOW_ROWS)):
                         self._ready.wait()
                     if self._stopped or self._series_of is None:
                         return
                     series_of, (rows, ecu_rows), ended = self._series_of, self._rows, self._ended
                 series = series_of(rows, ecu_rows)
-                if not styled:
-                    if self._events is not None:  # active too: the file holds the recording's properties by now
-                        paced.send_blueprint(layout(series, events=self._events), make_active=True,
-                                             make_default=True)
-                        self._laid_out = True
-                    send_styles(paced, series)
-                    styled = True
+                if not started:
+                    self._send_known(paced, series)
+                    started = True
+                    if not ended:
+                        continue
                 start, ecu_start = self._sent
                 if rows > start or ecu_rows > ecu_start:  # the last stretch may add ECU ticks but no row
                     send_window(paced, window_of(series, start, rows, ecu_start, ecu_rows))
                     self._sent = (rows, ecu_rows)
                 if ended:
-                    send_scene(self._rec, series, **self._drawing)
+                    send_surroundings(self._rec, series, self._drawing["road_patches"], self._drawing["target_path"])
+                    self._rec.flush()
                     return
         except _Stopped:
             return
         except BaseException as error:  # raised in finish(), on the run's thread
             self._failure = error
+
+    def _send_known(self, rec: _Paced, series: Mapping[str, np.ndarray]) -> None:
+        """What is known once the loop has started (``series``: its first rows): the layout where
+        it is known to have events or not, the lines' styles, the car's drawing."""
+        if self._events is not None:  # active too: the file holds the recording's properties by now
+            rec.send_blueprint(layout(series, events=self._events), make_active=True, make_default=True)
+            self._laid_out = True
+        send_styles(rec, series)
+        send_car(rec, self._drawing["geometry"])
 
 
 class _Stopped(Exception):

@@ -94,14 +94,17 @@ def _send_tire_forces(rec: rr.RecordingStream, s: Mapping[str, np.ndarray], rows
 def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geometry: Mapping[str, Any],
                road_patches: list[tuple[float, float, float, float, float]],
                target_path: list[tuple[float, float]]) -> None:
-    """Log what does not move of a run's scene, once (static): its road (friction patches: x0, x1,
-    y0, y1 m, mu), the car (``geometry``: vehicle.model.geometry.drawing_geometry), the target path
-    (x, y m; none: not drawn) and the path driven (``series``, the whole run's);
-    :func:`send_motion` logs the rest."""
-    s, g = series, geometry
+    """Log what does not move of a run's scene, once (static): :func:`send_car` and
+    :func:`send_surroundings`; :func:`send_motion` logs the rest."""
+    send_car(rec, geometry)
+    send_surroundings(rec, series, road_patches, target_path)
+
+
+def send_car(rec: rr.RecordingStream, geometry: Mapping[str, Any]) -> None:
+    """Log what of the scene is known before the run (static): the world's axes, the car
+    (``geometry``: vehicle.model.geometry.drawing_geometry) and the chase camera's lens."""
+    g = geometry
     rec.log("world", rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)  # ISO 8855: x forward, z up
-    body_pos = s["position_m"]
-    _send_road(rec, road_patches, body_pos)
     rec.log("world/vehicle/body", rr.Boxes3D(half_sizes=g["body_half_sizes_m"], centers=g["body_centers_m"],
                                              colors=g["body_colors"], fill_mode="solid"), static=True)
     radius, width = g["wheel_radius_m"], g["wheel_width_m"]
@@ -114,14 +117,24 @@ def send_scene(rec: rr.RecordingStream, series: Mapping[str, np.ndarray], geomet
     for c in CORNERS:  # each wheel's own frame: the same drawing
         rec.log(f"world/vehicle/wheel/{c}/tire", tire, static=True)
         rec.log(f"world/vehicle/wheel/{c}/spoke", spoke, static=True)
+    rec.log(CHASE_CAMERA_ENTITY, rr.Pinhole(fov_y=_CHASE_FOV_Y_RAD, aspect_ratio=_CHASE_ASPECT,
+                                            camera_xyz=rr.ViewCoordinates.RDF, color=[0, 0, 0, 0], line_width=0.0),
+            static=True)
+
+
+def send_surroundings(rec: rr.RecordingStream, series: Mapping[str, np.ndarray],
+                      road_patches: list[tuple[float, float, float, float, float]],
+                      target_path: list[tuple[float, float]]) -> None:
+    """Log what of the scene spans the path driven (static; ``series``: the whole run's): the road
+    (friction patches: x0, x1, y0, y1 m, mu) around it, the target path (x, y m; none: not drawn)
+    and the path driven."""
+    body_pos = series["position_m"]
+    _send_road(rec, road_patches, body_pos)
     if target_path:
         path = np.array([[x, y, _ROAD_LAYER_M * (len(road_patches) + 1)] for x, y in target_path])
         low, high = body_pos[:, 0].min() - _ROAD_MARGIN_M, body_pos[:, 0].max() + _ROAD_MARGIN_M
         path[:, 0] = np.clip(path[:, 0], low, high)
         rec.log("world/target_path", rr.LineStrips3D([path], colors=[[250, 250, 250]], radii=[0.05]), static=True)
-    rec.log(CHASE_CAMERA_ENTITY, rr.Pinhole(fov_y=_CHASE_FOV_Y_RAD, aspect_ratio=_CHASE_ASPECT,
-                                            camera_xyz=rr.ViewCoordinates.RDF, color=[0, 0, 0, 0], line_width=0.0),
-            static=True)
     stride = max(1, body_pos.shape[0] // 2000)
     rec.log("world/trajectory", rr.LineStrips3D([body_pos[::stride]], colors=[[40, 120, 220]], radii=[0.03]),
             static=True)
