@@ -29,7 +29,10 @@ the tick's cost where a compiled stretch takes it (no dispatch).
 (vehicle.recording.rrd.write_recording, ``wall_s``: best of ``--repeat``), and
 ``overhead_fraction_alongside`` = (recorded - run) / recorded, the .rrd written while it runs
 (vehicle.recording.alongside.run_recorded, as ``wheelbrake run`` does;
-``alongside_wall_s``: the whole recorded run, best of the interleaved rounds). ``memory``: the peak
+``alongside_wall_s``: the whole recorded run, best of the interleaved rounds); ``long_run``: the
+same alongside figure for a run of ``MEMORY_LONG_S`` s, and from the two runs the recording's extra
+wall time split into a part per run (``fixed_ms_per_run``: layout, styles, the car's drawing, the
+last window, the file's footer) and a part per simulated second (``ms_per_simulated_s``). ``memory``: the peak
 resident set growth (ru_maxrss) from the maneuver to a run of ``MEMORY_LONG_S`` s recorded
 alongside, per simulated second, and the same for traced allocations (tracemalloc, Python and numpy
 only).
@@ -239,6 +242,17 @@ def recording_walls(result, repeat: int) -> float:
     return best
 
 
+def long_run_recording(overrides: list[str], repeat: int) -> dict[str, float]:
+    """Best wall times (s) of a sine-steer run of ``MEMORY_LONG_S`` s unrecorded and recorded
+    alongside (interleaved rounds), and the recording's share of the latter."""
+    scenario = load_scenario("sine_steer_80kmh", [*overrides, f"duration={MEMORY_LONG_S}"])
+    with tempfile.TemporaryDirectory() as folder:
+        wall = best_walls({"run": functools.partial(run, scenario),
+                           "recorded": functools.partial(run_recorded, scenario, Path(folder) / "long.rrd")}, repeat)
+    return {"simulated_s": MEMORY_LONG_S, "run_wall_s": wall["run"], "alongside_wall_s": wall["recorded"],
+            "overhead_fraction_alongside": (wall["recorded"] - wall["run"]) / wall["recorded"]}
+
+
 def memory_per_simulated_s(overrides: list[str], short_s: float) -> dict[str, float]:
     """Peak memory growth per simulated second from a run of ``short_s`` s (whose peak the process
     has reached already) to one of ``MEMORY_LONG_S`` s, each recorded: the resident set's high-water
@@ -295,6 +309,11 @@ def main(argv: list[str] | None = None) -> int:
     parts = {kind: in_loop_us_per_step(sc, steps) for kind, sc in scenarios.items()}
     reference = in_loop_us_per_step(scenario, steps, compiled_ecu=False)
     recording = recording_walls(result, args.repeat)
+    memory = memory_per_simulated_s(KINDS["eccentric"], scenario.duration)  # before the long runs: their peak
+    long_run = long_run_recording(KINDS["eccentric"], args.repeat)
+    extra_s = {"short": wall["recorded_alongside"] - wall["eccentric"],
+               "long": long_run["alongside_wall_s"] - long_run["run_wall_s"]}
+    per_simulated_s = (extra_s["long"] - extra_s["short"]) / (MEMORY_LONG_S - scenario.duration)
     payload = {
         "maneuver": "sine_steer_80kmh, 10 s, recording off; eccentric + smc x 4 unless named",
         "steps": steps,
@@ -321,9 +340,11 @@ def main(argv: list[str] | None = None) -> int:
         "recording": {"wall_s": recording, "run_wall_s": wall["eccentric"],
                       "overhead_fraction": recording / (recording + wall["eccentric"]),
                       "alongside_wall_s": wall["recorded_alongside"],
-                      "overhead_fraction_alongside": (wall["recorded_alongside"] - wall["eccentric"])
-                      / wall["recorded_alongside"]},
-        "memory": memory_per_simulated_s(KINDS["eccentric"], scenario.duration),
+                      "overhead_fraction_alongside": extra_s["short"] / wall["recorded_alongside"],
+                      "long_run": long_run,
+                      "fixed_ms_per_run": 1e3 * (extra_s["short"] - per_simulated_s * scenario.duration),
+                      "ms_per_simulated_s": 1e3 * per_simulated_s},
+        "memory": memory,
         "target_ratio": 2.5,
         "target_recording_overhead_fraction": 0.1,
     }
