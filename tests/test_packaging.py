@@ -32,4 +32,4 @@ def test_the_readme_opens_with_the_install_and_run_and_the_install_and_test_comm
     assert commands[0].startswith("python -m pip install . && wheelbrake run ")
     assert commands[1] == 'python -m pip install -e ".[test]" && python -m pytest -q'
     assert commands[1] in (ROOT / ".ci" / "run").read_text()
-    assert PYPROJECT["project"]["scripts"] == {"wheelbrake": "wheelbrake.cli.main:main"}
+    assert PYPROJECT["project"]["scripts"] == {"wheelbrake": "wheelbrake.cli.main:command"}

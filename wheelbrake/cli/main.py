@@ -10,6 +10,7 @@ the program quietly.
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import sys
 
@@ -61,5 +62,16 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
 
+def command(argv: list[str] | None = None) -> int:
+    """The console script: :func:`main`, then every object the process holds frozen (gc.freeze)
+    for its exit. The interpreter's collections at shutdown would walk them all (some 140 000 with
+    numba's and MuJoCo's modules loaded: 0.2 s of a 1.2 s run) only to free memory the exit frees
+    anyway; frozen, they are left alone. (:func:`main` itself, called in a process that goes on,
+    leaves the collector as it is.)"""
+    code = main(argv)
+    gc.freeze()
+    return code
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(command())
