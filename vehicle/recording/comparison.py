@@ -59,13 +59,14 @@ def write_comparison(results: Mapping[str, Result], path: str | Path) -> Path:
     first = next(iter(results.values())).scenario
     with atomic_path(path) as tmp:
         rec = rr.RecordingStream(APPLICATION_ID, recording_id=f"{first.name}-comparison-{first.seed}")
-        rec.save(tmp, default_blueprint=comparison_blueprint(results))
+        rec.save(tmp)
         for i, (variant, result) in enumerate(results.items()):
             send_run(_Prefixed(rec, variant), result)
             rgb = VARIANT_RGB[i % len(VARIANT_RGB)]
             for _, entity in _OVERLAID:
                 rec.log(f"{variant}/{entity}", series_style((variant,), (rgb,)), static=True)
-        rec.flush()
+        # after the data (the stream encodes it meanwhile), so active as well as default
+        rec.send_blueprint(comparison_blueprint(results), make_active=True, make_default=True)
         rec.disconnect()
     return path
 

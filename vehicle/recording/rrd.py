@@ -56,25 +56,26 @@ def write_recording(result: Result, path: str | Path) -> Path:
     path = Path(path)
     with atomic_path(path) as tmp:
         rec = rr.RecordingStream(APPLICATION_ID, recording_id=f"{result.scenario.name}-{result.scenario.seed}")
-        rec.save(tmp, default_blueprint=blueprint(result))
+        rec.save(tmp)
         send_run(rec, result)
+        # after the data (the stream encodes it meanwhile), so active as well as default
+        rec.send_blueprint(blueprint(result), make_active=True, make_default=True)
         rec.disconnect()
     return path
 
 
 def send_run(rec: rr.RecordingStream, result: Result) -> None:
-    """Log every entity of ``result``'s recording on ``rec`` (module docstring): what is static once,
-    then the series window by window (:data:`WINDOW_ROWS`), each window flushed (the last with
-    the events)."""
+    """Log every entity of ``result``'s recording on ``rec`` (module docstring): the series window
+    by window (:data:`WINDOW_ROWS`), each but the last flushed, then what is static and the events
+    (built while the stream encodes the last window); the caller flushes."""
     s = result.series
-    send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
-    send_styles(rec, s)
     for i, window in enumerate(windows(s, WINDOW_ROWS)):
         if i:
             rec.flush()
         send_window(rec, window)
+    send_scene(rec, s, result.geometry, result.road_patches, result.target_path)
+    send_styles(rec, s)
     send_events(rec, result.events)
-    rec.flush()
 
 
 def send_styles(rec: rr.RecordingStream, series: Mapping[str, np.ndarray]) -> None:
