@@ -313,6 +313,8 @@ CASES = [
     run("out-rrd-suffix", "--rrd", "{tmp}/run.txt", names=("--rrd '{tmp}/run.txt'", ".rrd")),
     run("out-rrd-unwritable", "--rrd", "{tmp}/locked/run.rrd", names=("--rrd", "permission denied"), files=LOCKED,
         needs_permissions=True),
+    *([run("out-rrd-on-proc", "--rrd", "/proc/none/run.rrd",  # a folder root may write, in which nothing can be made
+           names=("--rrd '/proc/none/run.rrd'", "cannot write under '/proc'"))] if os.path.isdir("/proc") else []),
     step("out-csv-under-file", "--csv", "{tmp}/plain/sub/step.csv", names=("--csv '{tmp}/plain/sub/step.csv'",
                                                                           "is a file"), files=PLAIN),
     step("out-csv-unwritable", "--csv", "{tmp}/locked/sub/step.csv", names=("--csv", "permission denied"),

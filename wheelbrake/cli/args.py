@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import tempfile
 from pathlib import Path
 from typing import Callable
 
@@ -148,6 +149,10 @@ def _writable_under(folder: Path, option: str, path: Path) -> None:
         raise UsageError(f"{option} {_shown(path)}: {_shown(existing)} is a file, not a folder")
     if not os.access(existing, os.W_OK | os.X_OK):
         raise UsageError(f"{option} {_shown(path)}: cannot write under {_shown(existing)} (permission denied)")
+    try:  # what the permissions allow, the file system may not (/proc, /sys; root passes every check)
+        os.rmdir(tempfile.mkdtemp(prefix=".wheelbrake-probe-", dir=existing))
+    except OSError as error:
+        raise UsageError(f"{option} {_shown(path)}: cannot write under {_shown(existing)} ({error.strerror})") from None
 
 
 def _shown(path: Path) -> str:
