@@ -64,3 +64,18 @@ def test_an_error_leaves_the_old_file_and_no_temporary_file(tmp_path):
         raise KeyError("interrupted")
     assert target.read_bytes() == b"old"
     assert _names(tmp_path) == ["run.rrd"]
+
+
+def test_where_no_thread_can_start_the_old_file_goes_at_once(tmp_path, monkeypatch):
+    if atomic._RENAMEAT2 is None:
+        pytest.skip("no renameat2 on this system")
+
+    def refused(*args, **kwargs):
+        raise RuntimeError("can't create new thread at interpreter shutdown")
+
+    monkeypatch.setattr(threading.Thread, "start", refused)
+    target = tmp_path / "run.rrd"
+    target.write_text("old")
+    atomic.write_text(target, "new")
+    assert target.read_text() == "new"
+    assert _names(tmp_path) == ["run.rrd"]

@@ -52,6 +52,15 @@ def _remove(path: Path) -> None:
         path.unlink()
 
 
+def _remove_soon(path: Path) -> None:
+    """Remove ``path`` on a thread of its own; here and now where no thread can start (the
+    interpreter shutting down)."""
+    try:
+        threading.Thread(target=_remove, args=(path,), name="old file removal").start()
+    except RuntimeError:
+        _remove(path)
+
+
 @contextmanager
 def atomic_path(target: str | Path) -> Iterator[Path]:
     """Yield a temporary path beside ``target``; put it in ``target``'s place only on success (the
@@ -67,7 +76,7 @@ def atomic_path(target: str | Path) -> Iterator[Path]:
         os.umask(umask)
         os.chmod(tmp_path, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual mode
         if target.is_file() and not target.is_symlink() and swapped(tmp_path, target):
-            threading.Thread(target=_remove, args=(tmp_path,), name="old file removal").start()
+            _remove_soon(tmp_path)
         else:
             os.replace(tmp_path, target)
     except BaseException:
