@@ -175,25 +175,18 @@ def _unit(q: np.ndarray) -> np.ndarray:
     return q / np.sqrt(np.sum(q * q, axis=-1, keepdims=True))
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Cross products a x b of vectors (..., 3) (broadcast)."""
-    ax, ay, az = a[..., 0], a[..., 1], a[..., 2]
-    bx, by, bz = b[..., 0], b[..., 1], b[..., 2]
-    return np.stack([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx], axis=-1)
-
-
 def _product(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Hamilton products a b of (x, y, z, w) quaternions (..., 4) (broadcast): the rotation b, then a."""
     av, aw, bv, bw = a[..., :3], a[..., 3:], b[..., :3], b[..., 3:]
-    return np.concatenate([aw * bv + bw * av + _cross(av, bv), aw * bw - np.sum(av * bv, axis=-1, keepdims=True)],
+    return np.concatenate([aw * bv + bw * av + np.cross(av, bv), aw * bw - np.sum(av * bv, axis=-1, keepdims=True)],
                           axis=-1)
 
 
 def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Vectors (..., 3) turned by unit (x, y, z, w) quaternions (..., 4) (broadcast)."""
     u, w = q[..., :3], q[..., 3:]
-    t = 2.0 * _cross(u, v)
-    return v + w * t + _cross(u, t)
+    t = 2.0 * np.cross(u, v)
+    return v + w * t + np.cross(u, t)
 
 
 @functools.cache
