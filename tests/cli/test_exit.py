@@ -7,6 +7,8 @@ from wheelbrake.cli.main import command, main
 
 
 def test_the_console_script_returns_mains_status_and_freezes_the_objects(capsys):
+    gc.unfreeze()  # nothing frozen before: what is after, command froze
+    assert gc.get_freeze_count() == 0
     try:
         assert command(["run", "no_such_scenario"]) == 2
         assert gc.get_freeze_count() > 0
